@@ -4,7 +4,8 @@
 \*---------------------------------------------------------------------------*/
 
 #include "frameMotionModel.H"
-#include "IOdictionary.H"
+#include "IFstream.H"
+#include "OSspecific.H"
 
 namespace Foam
 {
@@ -29,20 +30,13 @@ void Foam::frameMotionModel::readDirection()
     }
 
     // Default: opposite to gravity, read from constant/g if it exists
-    IOobject gIO
-    (
-        "g",
-        runTime_.constant(),
-        runTime_,
-        IOobject::MUST_READ,
-        IOobject::NO_WRITE,
-        false
-    );
-
-    if (gIO.typeHeaderOk<IOdictionary>(false))
+    // (uniformDimensionedVectorField file, parsed as a plain dictionary)
+    const fileName gFile(runTime_.globalPath()/runTime_.constant()/"g");
+    if (isFile(gFile))
     {
-        IOdictionary gDict(gIO);
-        vector g(gDict.get<vector>("value"));
+        IFstream is(gFile);
+        const dictionary gDict(is);
+        const vector g(gDict.get<vector>("value"));
         if (mag(g) > VSMALL)
         {
             direction_ = -g/mag(g);

@@ -1,0 +1,89 @@
+/*---------------------------------------------------------------------------*\
+    vibroBed: vibratedTwoPhaseEulerFoam - frame motion, time-step and
+    scene options read at start-up
+    License: GPL-3.0-or-later
+\*---------------------------------------------------------------------------*/
+
+autoPtr<frameMotionModel> frameMotionPtr(frameMotionModel::New(runTime));
+const frameMotionModel& frame = frameMotionPtr();
+
+// Writable access to the registered g: readGravitationalAcceleration.H hands
+// out a const reference to the gravity MeshObject held (non-const, on the
+// heap) by the Time registry; phase pairs and prghPressure use this object
+uniformDimensionedVectorField& gRef = const_cast<meshObjects::gravity&>(g);
+
+// Gravity of the laboratory frame, as read from constant/g
+const dimensionedVector gLab("gLab", g.dimensions(), g.value());
+
+// Unit vector along the gravity axis (sign-free), used for the reference
+// height hRef: ghRef = g_eff & axis*hRef
+const vector gAxis
+(
+    mag(gLab.value()) > SMALL
+  ? vector(cmptMag(gLab.value())/mag(gLab.value()))
+  : vector::zero
+);
+
+// Time-step limit: at least minStepsPerPeriod steps per frame period
+const scalar minStepsPerPeriod
+(
+    runTime.controlDict().getOrDefault<scalar>("minStepsPerPeriod", 0)
+);
+if (minStepsPerPeriod < 0)
+{
+    FatalIOErrorInFunction(runTime.controlDict())
+        << "Entry minStepsPerPeriod must be >= 0, got " << minStepsPerPeriod
+        << exit(FatalIOError);
+}
+const scalar periodDeltaT
+(
+    (minStepsPerPeriod > 0 && frame.period() > 0)
+  ? frame.period()/minStepsPerPeriod
+  : GREAT
+);
+if (periodDeltaT < GREAT)
+{
+    Info<< "Time step limited to period/minStepsPerPeriod = "
+        << periodDeltaT << " s" << endl;
+}
+
+// Scene options (PIMPLE dictionary)
+const bool solveEnergy
+(
+    pimple.dict().getOrDefault<bool>("solveEnergy", true)
+);
+
+const word frictionalPressureGradient
+(
+    pimple.dict().getOrDefault<word>("frictionalPressureGradient", "implicit")
+);
+if (frictionalPressureGradient != "implicit")
+{
+    FatalIOErrorInFunction(pimple.dict())
+        << "Entry frictionalPressureGradient " << frictionalPressureGradient
+        << " is not available: only implicit (the upstream pPrime grad(alpha)"
+        << " form) is implemented" << exit(FatalIOError);
+}
+
+Info<< "Energy equations: " << (solveEnergy ? "solved" : "skipped (isothermal)")
+    << endl;
+
+// Frame-motion time series (master only)
+autoPtr<OFstream> frameMotionFilePtr;
+if (Pstream::master())
+{
+    const fileName dir
+    (
+        runTime.globalPath()/"postProcessing"/"frameMotion"
+       /runTime.timeName()
+    );
+    mkDir(dir);
+    frameMotionFilePtr.reset(new OFstream(dir/"frameMotion.dat"));
+    OFstream& os = frameMotionFilePtr();
+    os.precision(10);
+    os  << "# frame motion model: " << frame.type() << nl
+        << "# direction: " << frame.direction() << nl
+        << "# period [s]: " << frame.period() << nl
+        << "# t  x_x x_y x_z  v_x v_y v_z  a_x a_y a_z  gEff_x gEff_y gEff_z"
+        << "  (SI)" << endl;
+}

@@ -1,0 +1,122 @@
+"""vibroBed: the ``vibrobed-case`` command.
+
+    vibrobed-case new params.toml -o <caseDir> [--set section.key=value ...]
+    vibrobed-case check params.toml [--set ...]
+    vibrobed-case sweep sweep.toml [--dry-run] [--set ...]
+    vibrobed-case schema            (the parameter reference, Markdown)
+    vibrobed-case example           (a commented example parameter file)
+
+Errors are reported as one line per problem naming the key; exit status 2.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from . import generator, sweep as sweepmod
+from .params import ParamError, load
+from .schema import markdown_reference
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "vibratedBed.toml"
+
+
+def _summary(params) -> str:
+    r, v = params.resolved, params.values
+    return "\n".join([
+        f"  variant       {r['variant']}  ({v['run']['application']}, "
+        f"{v['friction']['model']}, {v['run']['ranks']} rank(s))",
+        f"  Umf           {r['Umf']:.4g} m/s ({r['Umf_source']}), U = {r['U_Umf']:.4g} Umf "
+        f"= {r['U']:.4g} m/s",
+        f"  vibration     f = {v['vibration']['frequency']:g} Hz, "
+        f"A = {v['vibration']['amplitude'] * 1e3:g} mm, Gamma = {r['Gamma']:.3f}",
+        f"  f_r* (Eq. 1)  {r['f_r_star']:.3f} Hz at h0 = {v['bed']['h0']:g} m",
+        f"  mesh          {' x '.join(map(str, r['cells']))} = {r['n_cells']} cells of "
+        f"{r['cell_size'] * 1e3:.3g} mm ({r['cell_size_d_p']:.3g} d_p)",
+        f"  time          end {r['end_time']:.4g} s ({v['time']['end_periods']:g} T), frames every "
+        f"{r['frame_interval']:.4g} s, deltaT <= {r['max_deltaT']:.3g} s",
+    ])
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="vibrobed-case",
+        description="vibroBed: vibrated gas-fluidized bed cases from one TOML parameter file.",
+        epilog="Reference of every key: 'vibrobed-case schema' or docs/cases/parameters.md.")
+    sub = ap.add_subparsers(dest="cmd", required=True, metavar="command")
+    setopt = dict(action="append", default=[], metavar="SECTION.KEY=VALUE",
+                  help="override one parameter (TOML value), repeatable")
+
+    p_new = sub.add_parser("new", help="write a runnable case from a parameter file")
+    p_new.add_argument("params", help="parameter file (TOML)")
+    p_new.add_argument("-o", "--output", required=True, help="case folder to write")
+    p_new.add_argument("--set", **setopt)
+    p_new.add_argument("--force", action="store_true",
+                       help="write into a folder that is not a vibrobed-case case")
+    p_new.add_argument("-q", "--quiet", action="store_true")
+
+    p_chk = sub.add_parser("check", help="validate a parameter file and print resolved values")
+    p_chk.add_argument("params")
+    p_chk.add_argument("--set", **setopt)
+    p_chk.add_argument("--json", action="store_true", help="print the resolved values as JSON")
+
+    p_sw = sub.add_parser("sweep", help="generate and run a set of cases, tabulate the results")
+    p_sw.add_argument("sweep", help="sweep file (TOML)")
+    p_sw.add_argument("--set", **setopt)
+    p_sw.add_argument("--dry-run", action="store_true", help="generate the cases, run nothing")
+    p_sw.add_argument("--list", action="store_true", help="list the cases and their state")
+
+    sub.add_parser("schema", help="print the parameter reference (Markdown)")
+    sub.add_parser("example", help="print a commented example parameter file")
+
+    args = ap.parse_args(argv)
+    try:
+        if args.cmd == "schema":
+            print(markdown_reference())
+        elif args.cmd == "example":
+            print(EXAMPLE.read_text(), end="")
+        elif args.cmd == "check":
+            params = load(args.params, args.set)
+            if args.json:
+                print(json.dumps({"parameters": params.values, "resolved": params.resolved},
+                                 indent=2))
+            else:
+                print(f"{args.params}: valid")
+                print(_summary(params))
+            for w in params.warnings:
+                print(f"warning: {w}", file=sys.stderr)
+        elif args.cmd == "new":
+            params = load(args.params, args.set)
+            generator.write_case(params, args.output, force=args.force)
+            for w in params.warnings:
+                print(f"warning: {w}", file=sys.stderr)
+            if not args.quiet:
+                print(f"case written: {args.output}")
+                print(_summary(params))
+                print(f"run it:  cd {args.output} && ./Allrun")
+        elif args.cmd == "sweep":
+            sw = sweepmod.load_sweep(args.sweep, args.set)
+            if args.list:
+                for c in sw.cases:
+                    state = "finished" if sweepmod.is_finished(c) else "to run"
+                    print(f"{c.name:40s} {state}")
+            else:
+                sweepmod.run_sweep(sw, dry_run=args.dry_run)
+    except ParamError as err:
+        print(f"vibrobed-case: {err}", file=sys.stderr)
+        return 2
+    except (FileExistsError, OSError) as err:
+        print(f"vibrobed-case: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("vibrobed-case: interrupted (finished cases are kept; run again to resume)",
+              file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

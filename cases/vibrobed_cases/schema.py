@@ -1,0 +1,223 @@
+"""vibroBed: the parameter-file schema (types, ranges, defaults) in one place.
+
+Every key a vibrated-bed parameter file may hold is declared here with its
+type, its default (SPEC section 1 defaults) and its allowed range.  The
+validator (``params.py``) and the reference page (``vibrobed-case schema``,
+docs/cases/parameters.md) are both driven by this table.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+#: frictional stress models the template knows: the coefficients written to
+#: ``<Model>Coeffs`` inside kineticTheoryCoeffs by default (the required ones),
+#: and the further optional entries a parameter file may set.
+FRICTION_MODELS: dict[str, dict[str, Any]] = {
+    # vibroBed models (libvibroBedFrictionalStressModels, docs/models)
+    "GuoBoyce": {"phi": 28.5},
+    "SrivastavaSundaresan": {"Fr": 0.05, "r": 2.0, "s": 5.0, "phi": 28.5},
+    "SchaefferAlphaMax": {"phi": 28.5},
+    # stock OpenFOAM v1912 models
+    "JohnsonJackson": {"Fr": 0.05, "eta": 2.0, "p": 5.0, "phi": 28.5, "alphaDeltaMin": 0.05},
+    "JohnsonJacksonSchaeffer": {"Fr": 0.05, "eta": 2.0, "p": 5.0, "phi": 28.5,
+                                "alphaDeltaMin": 0.05},
+    "Schaeffer": {"phi": 28.5},
+}
+FRICTION_OPTIONAL: dict[str, tuple[str, ...]] = {
+    "GuoBoyce": ("delta", "transitionSlope", "schaefferCoeff", "schaefferExponent",
+                 "nCompaction", "muMax"),
+    "SrivastavaSundaresan": ("delta", "nCompaction", "muMax"),
+    "SchaefferAlphaMax": ("coeff", "exponent", "muMax"),
+}
+#: models that live in our library (need ``libs`` in controlDict)
+VIBROBED_FRICTION_MODELS = ("GuoBoyce", "SrivastavaSundaresan", "SchaefferAlphaMax")
+
+APPLICATIONS = ("vibratedTwoPhaseEulerFoam", "twoPhaseEulerFoam")
+
+
+@dataclass(frozen=True)
+class Key:
+    """One parameter: its type(s), default, range and meaning."""
+
+    type: tuple[type, ...]
+    default: Any
+    doc: str
+    unit: str = ""
+    min: float | None = None          # inclusive lower bound
+    gt: float | None = None           # exclusive lower bound
+    max: float | None = None          # inclusive upper bound
+    lt: float | None = None           # exclusive upper bound
+    choices: tuple[str, ...] | None = None
+    length: int | None = None         # for lists (vectors)
+
+
+@dataclass(frozen=True)
+class Section:
+    keys: dict[str, Key]
+    doc: str
+    optional: bool = False            # absent section = feature off
+    free: tuple[str, ...] = field(default=())  # keys holding free tables
+
+
+NUM = (int, float)
+
+SCHEMA: dict[str, Section] = {
+    "case": Section(doc="what the case is and which method solves it", keys={
+        "title": Key((str,), "vibrated bed", "one-line description, copied into the case"),
+        "solver": Key((str,), "tfm", "two-fluid model or CFD-DEM ('cfd-dem' is not available yet)",
+                      choices=("tfm", "cfd-dem")),
+    }),
+    "particles": Section(doc="the granular phase", keys={
+        "d_p": Key(NUM, 238e-6, "particle diameter", "m", gt=0, max=0.01),
+        "rho_p": Key(NUM, 2500.0, "particle density", "kg/m^3", gt=0),
+        "alpha_max": Key(NUM, 0.63, "maximum packing fraction (kineticTheory alphaMax)", "-",
+                         gt=0, lt=1),
+        "alpha_init": Key(NUM, 0.58, "solids fraction of the initial bed (below h0)", "-",
+                          gt=0, lt=1),
+        "epsilon_s": Key(NUM, 0.63, "bed solids fraction used by the resonance model (SPEC 4 Eq. 1)",
+                         "-", gt=0, lt=1),
+        "restitution": Key(NUM, 0.9, "particle-particle restitution coefficient e", "-",
+                           gt=0, max=1),
+    }),
+    "gas": Section(doc="the fluidizing gas (perfect gas at the reference pressure)", keys={
+        "rho_g": Key(NUM, 1.2, "gas density at p_ref", "kg/m^3", gt=0),
+        "mu_g": Key(NUM, 1.8e-5, "gas dynamic viscosity", "Pa s", gt=0),
+        "p_ref": Key(NUM, 1e5, "pressure at the open top", "Pa", gt=0),
+        "molar_mass": Key(NUM, 28.9, "molar mass (sets the isothermal gas temperature)", "kg/kmol",
+                          gt=0),
+    }),
+    "bed": Section(doc="the container and the initial bed", keys={
+        "width": Key(NUM, 0.20, "container width W (x)", "m", gt=0),
+        "height": Key(NUM, 0.35, "container height (y)", "m", gt=0),
+        "h0": Key(NUM, 0.10, "initial bed height", "m", gt=0),
+        "thickness": Key(NUM, 0.01, "container thickness (z)", "m", gt=0),
+        "geometry": Key((str,), "2D", "2D: one cell, empty front/back; 3D: thin 3D with walls",
+                        choices=("2D", "3D")),
+    }),
+    "flow": Section(doc="the fluidizing gas flow through the distributor", keys={
+        "U_Umf": Key(NUM, 1.4, "superficial velocity over minimum fluidization velocity", "-", gt=0),
+        "Umf": Key((str, int, float), "wen-yu",
+                   "Umf source: 'wen-yu' or 'ergun' correlation, or a measured value in m/s"),
+        "voidage_mf": Key(NUM, 0.40, "bed voidage at minimum fluidization (Ergun only)", "-",
+                          gt=0, lt=1),
+        "sphericity": Key(NUM, 1.0, "particle sphericity (Ergun only)", "-", gt=0, max=1),
+    }),
+    "vibration": Section(doc="vertical vibration of the container, z(t) = A sin(2 pi f t + phase)",
+                         keys={
+        "frequency": Key(NUM, 5.0, "vibration frequency f (also the frame clock when A = 0)", "Hz",
+                         gt=0),
+        "amplitude": Key(NUM, 4.5e-3, "displacement amplitude A (0 = free bubbling)", "m", min=0),
+        "direction": Key((list,), [0.0, 1.0, 0.0], "vibration direction (x y z)", "-", length=3),
+        "phase": Key(NUM, 0.0, "phase of the displacement", "rad"),
+        "start": Key(NUM, 0.0, "time at which the motion starts", "s", min=0),
+        "ramp_periods": Key(NUM, 0.0, "amplitude ramps linearly over this many periods", "-", min=0),
+    }),
+    "inlet_oscillation": Section(optional=True,
+                                 doc="optional gas-flow oscillation at the inlet, "
+                                     "U/Umf = mean + amplitude sin(2 pi frequency t + phase)",
+                                 keys={
+        "mean": Key(NUM, None, "mean U/Umf (default: flow.U_Umf)", "-", gt=0),
+        "amplitude": Key(NUM, 1.25, "amplitude in U/Umf", "-", min=0),
+        "frequency": Key(NUM, None, "oscillation frequency (default: vibration.frequency)", "Hz",
+                         gt=0),
+        "phase": Key(NUM, 0.0, "phase", "rad"),
+    }),
+    "friction": Section(doc="frictional stress model (kineticTheory, dense regime)", free=("coefficients",),
+                        keys={
+        "model": Key((str,), "GuoBoyce", "frictionalStressModel", choices=tuple(FRICTION_MODELS)),
+        "alpha_min_friction": Key(NUM, 0.5, "solids fraction where friction starts "
+                                  "(kineticTheory alphaMinFriction)", "-", gt=0, lt=1),
+        "coefficients": Key((dict,), {}, "entries of <model>Coeffs (override the model defaults)"),
+    }),
+    "mesh": Section(doc="uniform hexahedral mesh", keys={
+        "cell_size": Key((str, int, float), "4 mm",
+                         "cell size: a number in m, or a string '<x> mm' or '<x> d_p'"),
+        "min_cells": Key((int,), 4, "fewest cells allowed across the bed height h0 and the width",
+                         "-", min=1),
+    }),
+    "time": Section(doc="run length and output, counted in vibration periods T = 1/f", keys={
+        "end_periods": Key(NUM, 20.0, "end time in periods", "T", gt=0),
+        "frames_per_period": Key((int,), 20, "alpha.particles frames written per period (T/N)",
+                                 "-", min=1),
+        "write_periods": Key(NUM, 5.0, "full field (restart) write interval in periods", "T", gt=0),
+        "min_steps_per_period": Key((int,), 200, "fewest time steps per period (deltaT <= T/N)",
+                                    "-", min=1),
+        "max_co": Key(NUM, 0.5, "maximum Courant number", "-", gt=0),
+    }),
+    "analysis": Section(doc="post-processing at the end of Allrun (vibrobed analyse, SPEC 5)",
+                        keys={
+        "spin_up_periods": Key(NUM, 5.0, "frames before this many periods are not correlated "
+                               "(a run shortened by VIBROBED_END_PERIODS uses less)", "T", min=0),
+        "threshold": Key(NUM, 0.8, "gas fraction of a bubble pixel", "-", gt=0, lt=1),
+    }),
+    "run": Section(doc="how the case runs", keys={
+        "ranks": Key((int,), 2, "MPI ranks (1 = serial)", "-", min=1, max=64),
+        "application": Key((str,), "vibratedTwoPhaseEulerFoam",
+                           "solver; the stock twoPhaseEulerFoam ignores the vibration",
+                           choices=APPLICATIONS),
+        "bed_monitor": Key((bool,), True, "add the bedMonitor function object "
+                           "(libvibroBedFunctionObjects)"),
+        "analyse": Key((bool,), True, "Allrun ends with 'vibrobed analyse' when it is installed"),
+    }),
+}
+
+
+def defaults() -> dict[str, dict[str, Any]]:
+    """The default parameter set (optional sections left out)."""
+    return {name: {k: (list(v.default) if isinstance(v.default, list) else
+                       dict(v.default) if isinstance(v.default, dict) else v.default)
+                   for k, v in sec.keys.items()}
+            for name, sec in SCHEMA.items() if not sec.optional}
+
+
+def markdown_reference() -> str:
+    """The schema as a Markdown reference (docs/cases/parameters.md body)."""
+    out: list[str] = []
+    for name, sec in SCHEMA.items():
+        opt = " (optional section: leave it out to switch the feature off)" if sec.optional else ""
+        out.append(f"### `[{name}]` — {sec.doc}{opt}\n")
+        out.append("| key | type | default | unit | allowed | meaning |")
+        out.append("|---|---|---|---|---|---|")
+        for k, key in sec.keys.items():
+            names = {_tname(t) for t in key.type}
+            if {"integer", "float"} <= names:
+                names = (names - {"integer", "float"}) | {"number"}
+            types = " or ".join(sorted(names))
+            allowed = []
+            if key.choices:
+                allowed.append(" \\| ".join(f"`{c}`" for c in key.choices))
+            if key.gt is not None:
+                allowed.append(f"> {key.gt:g}")
+            if key.min is not None:
+                allowed.append(f"≥ {key.min:g}")
+            if key.lt is not None:
+                allowed.append(f"< {key.lt:g}")
+            if key.max is not None:
+                allowed.append(f"≤ {key.max:g}")
+            if key.length:
+                allowed.append(f"{key.length} numbers")
+            default = "—" if key.default is None else f"`{_tomlval(key.default)}`"
+            out.append(f"| `{k}` | {types} | {default} | {key.unit} | {', '.join(allowed)} "
+                       f"| {key.doc} |")
+        out.append("")
+    return "\n".join(out)
+
+
+def _tname(t: type) -> str:
+    return {int: "integer", float: "float", str: "string", bool: "boolean", list: "array",
+            dict: "table"}[t]
+
+
+def _tomlval(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, dict):
+        return "{}" if not v else "{" + ", ".join(f"{k} = {_tomlval(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_tomlval(x) for x in v) + "]"
+    return f"{v:g}" if isinstance(v, float) else str(v)

@@ -1,0 +1,365 @@
+"""vibroBed: the ``vibrobed`` command line.
+
+    vibrobed analyse   <case|source> [--frequency F] --output DIR   correlation + bubbles + figures
+    vibrobed correlate <source> --frequency F --output DIR          SPEC §5 r(2T), r(T)
+    vibrobed bubbles   <source> --output DIR                        D_b, u_b, lambda_H, lambda_V
+    vibrobed theory    --Db 0.02 [--eps 0.63] [--h1c H] [--table1]  SPEC §4 model
+    vibrobed plot      frictional|sweep|rt|histogram ...            figures from files
+    vibrobed report    DIR... --output report.md                    Markdown summary
+
+Exit codes: 0 success, 1 bad input data (one-line message, no traceback),
+2 bad command-line usage.
+
+License: GPL-3.0-or-later
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from . import __version__, plots, theory
+from .analysis import AnalysisSettings, run_analysis
+from .bubbles import DEFAULT_THRESHOLDS, DetectionSettings, check_threshold
+from .errors import VibrobedError
+from .foamdict import frame_motion_frequency
+from .report import load_summary, markdown_report, prepare_output_dir, refuse_existing_file, write_csv, write_json
+from .sources import KINDS, SourceOptions, open_source
+
+EXIT_INPUT_ERROR = 1
+
+
+# --------------------------------------------------------------------------- #
+# Argument groups shared by analyse / correlate / bubbles
+# --------------------------------------------------------------------------- #
+
+def _add_source_arguments(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("frames")
+    group.add_argument("source", type=Path,
+                       help="case folder, .series file, VTK file/folder, LIGGGHTS dump folder, images or video")
+    group.add_argument("--kind", choices=KINDS, default="auto", help="kind of source (default: guessed)")
+    group.add_argument("--field", default="alpha.particles",
+                       help="field of VTK data (default alpha.particles); 'voidfraction*' fields are gas "
+                            "fractions and are turned into 1 - value")
+    group.add_argument("--field-is-gas-fraction", action="store_true", default=None,
+                       help="treat --field as a gas fraction (frames hold 1 - value)")
+    group.add_argument("--series", type=Path, help="the .series file to use when a case has several")
+    group.add_argument("--window", type=float, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
+                       help="analysis window [m] (default: mesh or image extent)")
+    group.add_argument("--pixel-size", type=float, help="analysis pixel size [m] (default 1e-3 for VTK)")
+    group.add_argument("--start", type=float, default=-math.inf, help="first frame time to read [s]")
+    group.add_argument("--end", type=float, default=math.inf, help="last frame time to read [s]")
+    group.add_argument("--dem-timestep", type=float, help="LIGGGHTS: DEM time step [s] (dump times = step x this)")
+    group.add_argument("--slab-thickness", type=float, default=0.01,
+                       help="LIGGGHTS: thickness of the quasi-2D bed [m] (default 0.01)")
+    group.add_argument("--radius-field", default="radius", help="LIGGGHTS: per-particle radius field")
+    group.add_argument("--camera-pixel-size", type=float, help="images/video: metres per camera pixel")
+    group.add_argument("--origin", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"),
+                       help="images/video: position [m] of the image's bottom-left corner")
+    group.add_argument("--fps", type=float, help="images: frame rate [1/s] (video: overrides the file's)")
+
+
+def _add_output_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
+    group = parser.add_argument_group("output")
+    group.add_argument("--output", "-o", type=Path, required=required, help="output folder")
+    group.add_argument("--overwrite", action="store_true", help="allow writing into a folder that holds results")
+    group.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    group.add_argument("--name", default="", help="run name used in titles and reports (default: folder name)")
+
+
+def _add_correlation_arguments(parser: argparse.ArgumentParser, frequency_required: bool) -> None:
+    group = parser.add_argument_group("correlation (SPEC §5)")
+    group.add_argument("--frequency", type=float, required=frequency_required,
+                       help="vibration frequency f [Hz]; lags are multiples of T = 1/f")
+    group.add_argument("--spin-up", type=float, default=None,
+                       help="ignore pairs whose earlier frame is before this time [s] (default 5 periods)")
+    group.add_argument("--lags", type=float, nargs="+", default=[2.0, 1.0], metavar="N",
+                       help="lags in periods (default 2 1)")
+    group.add_argument("--interpolate", action="store_true",
+                       help="interpolate linearly when a lag falls between frames (default: refuse)")
+    group.add_argument("--time-tolerance", type=float,
+                       help="how close [s] a frame must be to t + lag (default 5%% of the frame interval)")
+
+
+def _add_bubble_arguments(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("bubbles (SPEC §5)")
+    group.add_argument("--threshold", type=float, default=0.8, help="gas fraction of a bubble pixel (default 0.8)")
+    group.add_argument("--sensitivity", type=float, nargs="*", default=list(DEFAULT_THRESHOLDS),
+                       help="further thresholds reported for sensitivity (default 0.7 0.8 0.85)")
+    group.add_argument("--min-diameter-pixels", type=float, default=3.0,
+                       help="drop regions with a smaller equivalent diameter (default 3 pixels)")
+    group.add_argument("--grey-level", type=float, help="camera: grey level of bubbles (default: Otsu per frame)")
+    group.add_argument("--dark-bubbles", action="store_true", help="camera: bubbles are darker than the bed")
+    group.add_argument("--eps", type=float, default=0.63, help="bed solids fraction for the model columns")
+    group.add_argument("--snapshots", type=int, default=6, help="frames in the snapshot strip (default 6)")
+
+
+def _source_options(args: argparse.Namespace) -> SourceOptions:
+    return SourceOptions(
+        kind=args.kind, field=args.field, window=tuple(args.window) if args.window else None,
+        pixel_size=args.pixel_size, start_time=args.start, end_time=args.end, series=args.series,
+        field_is_gas_fraction=args.field_is_gas_fraction,
+        dem_timestep=args.dem_timestep, slab_thickness=args.slab_thickness, radius_field=args.radius_field,
+        camera_pixel_size=args.camera_pixel_size, origin=tuple(args.origin), fps=args.fps,
+    )
+
+
+def _settings(args: argparse.Namespace, correlate: bool, bubbles: bool, frequency: float | None) -> AnalysisSettings:
+    settings = AnalysisSettings(frequency=frequency, correlate=correlate, bubbles=bubbles,
+                                progress=not args.quiet, start_time=args.start, end_time=args.end)
+    if frequency:
+        settings.spin_up = 5.0 / frequency if getattr(args, "spin_up", None) is None else args.spin_up
+        if correlate:
+            settings.lags_in_periods = tuple(args.lags)
+            settings.interpolate = args.interpolate
+            settings.time_tolerance = args.time_tolerance
+    elif getattr(args, "spin_up", None) is not None:
+        settings.spin_up = args.spin_up
+    if bubbles:
+        primary = check_threshold(args.threshold)
+        others = [check_threshold(t) for t in args.sensitivity if abs(t - primary) > 1e-12]
+        settings.thresholds = (primary, *others)
+        settings.detection = DetectionSettings(gas_threshold=primary, grey_level=args.grey_level,
+                                               dark_bubbles=args.dark_bubbles,
+                                               min_diameter_pixels=args.min_diameter_pixels)
+        settings.eps_s = args.eps
+        settings.snapshots = args.snapshots
+    return settings
+
+
+def _run(args: argparse.Namespace, correlate: bool, bubbles: bool) -> int:
+    frequency = getattr(args, "frequency", None)
+    if correlate and frequency is None and Path(args.source).is_dir():
+        frequency = frame_motion_frequency(args.source)
+        if frequency is None:
+            raise VibrobedError(
+                f"no --frequency given and {args.source}/constant/frameMotionProperties has no sinusoidal frequency"
+            )
+    if frequency is not None and not frequency > 0:
+        raise VibrobedError(f"--frequency must be positive, got {frequency}")
+    source = open_source(args.source, _source_options(args))
+    output = prepare_output_dir(args.output, args.overwrite)
+    name = args.name or Path(args.source).resolve().name
+    summary = run_analysis(source, _settings(args, correlate, bubbles, frequency), output, name)
+    _print_summary(summary)
+    print(f"results in {output}")
+    return 0
+
+
+def _fmt(stat: dict | None, scale: float = 1.0, unit: str = "", digits: int = 3) -> str:
+    if not stat or stat.get("mean") is None:
+        return "n/a"
+    sd = "" if stat.get("sd") is None else f" ± {stat['sd'] * scale:.{digits}g}"
+    return f"{stat['mean'] * scale:.{digits}g}{sd}{unit} (n={stat['count']})"
+
+
+def _print_summary(summary: dict) -> None:
+    print(f"{summary['name']}: {summary['frames']} frames from {summary['source']}")
+    for label, stat in summary.get("correlation", {}).get("r", {}).items():
+        print(f"  r({label}) = {_fmt(stat)}")
+    b = summary.get("bubbles")
+    if b:
+        print(f"  D_b = {_fmt(b['D_b'], 1000, ' mm')}, u_b = {_fmt(b['u_b'], 1, ' m/s')}")
+        print(f"  lambda_H = {_fmt(b['lambda_H'], 1000, ' mm')}, lambda_V = {_fmt(b['lambda_V'], 1000, ' mm')}, "
+              f"bubbles/row = {_fmt(b['bubbles_per_row'])}")
+        for s in summary.get("sensitivity", []):
+            print(f"  threshold {s['gas_threshold']:g}: D_b = {_fmt(s['D_b'], 1000, ' mm')}")
+
+
+# --------------------------------------------------------------------------- #
+# Sub-commands
+# --------------------------------------------------------------------------- #
+
+def cmd_analyse(args: argparse.Namespace) -> int:
+    return _run(args, correlate=True, bubbles=True)
+
+
+def cmd_correlate(args: argparse.Namespace) -> int:
+    return _run(args, correlate=True, bubbles=False)
+
+
+def cmd_bubbles(args: argparse.Namespace) -> int:
+    return _run(args, correlate=False, bubbles=True)
+
+
+def cmd_theory(args: argparse.Namespace) -> int:
+    if args.table1:
+        rows = theory.table1_model_rows(args.eps, rounded_inputs=args.rounded_inputs)
+        print(f"Table 1 model columns (SPEC §4), eps_s = {args.eps:g}")
+        print(f"{'particles':32s} {'D_b mm':>7s} {'h1c mm':>7s} {'u_b*':>6s} {'(paper)':>7s} "
+              f"{'f_rc*':>6s} {'(paper)':>7s} {'h1c* mm':>8s} {'(paper)':>7s}")
+        for r in rows:
+            print(f"{r['particles']:32s} {r['D_b_mm']:7.2f} {r['h_1c_mm']:7.1f} {r['u_b_star']:6.2f} "
+                  f"{r['printed_u_b_star']:7.2f} {r['f_rc_star']:6.2f} {r['printed_f_rc_star']:7.2f} "
+                  f"{r['h_1c_star_mm']:8.0f} {r['printed_h_1c_star_mm']:7d}")
+        content: dict | list = rows
+    else:
+        if args.Db is None:
+            raise VibrobedError("give --Db (bubble diameter [m]) or --table1")
+        content = theory.model_summary(args.Db, args.eps, args.h1c, args.h, args.C1, args.g)
+        units = {"D_b": "m", "u_b_star": "m/s", "h_1c_star": "m", "f_rc_star_model": "Hz", "lambda_V_star": "m",
+                 "h_1c": "m", "f_rc_star": "Hz", "bed_height": "m", "f_r_star_bed": "Hz"}
+        print("SPEC §4 model (paper Eqs. 1-8)")
+        for key, value in content.items():
+            if value is not None:
+                print(f"  {key:16s} {value:10.4g} {units.get(key, '')}")
+    if args.umf_dp is not None:
+        umf = theory.wen_yu_umf(args.umf_dp, args.umf_rhop)
+        print(f"  Wen-Yu U_mf      {umf:10.4g} m/s (d_p {args.umf_dp:g} m, rho_p {args.umf_rhop:g} kg/m3)")
+        if isinstance(content, dict):
+            content["U_mf_wen_yu"] = umf
+    if args.json == "-":
+        print(json.dumps(content, indent=2))
+    elif args.json:
+        write_json(refuse_existing_file(Path(args.json), args.overwrite), {"model": content})
+        print(f"JSON in {args.json}")
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    output = refuse_existing_file(args.output, args.overwrite)
+    data_path = output.with_suffix(".json")
+    refuse_existing_file(data_path, args.overwrite)
+    if args.figure == "frictional":
+        _, described = plots.frictional_curves(args.inputs, output)
+        write_json(data_path, {"curves": described})
+    elif args.figure == "sweep":
+        if not args.parameter:
+            raise VibrobedError("sweep plots need --parameter NAME (a key of the summaries' 'parameters')")
+        points = []
+        for path in args.inputs:
+            summary = load_summary(path)
+            value = (summary.get("parameters") or {}).get(args.parameter)
+            if value is None:
+                raise VibrobedError(f"{path}: summary has no parameter '{args.parameter}'")
+            stat = summary.get("correlation", {}).get("r", {}).get(args.lag)
+            if not stat or stat.get("mean") is None:
+                raise VibrobedError(f"{path}: summary has no r({args.lag})")
+            points.append({"parameter": value, "r_mean": stat["mean"], "r_sd": stat["sd"], "run": str(path)})
+        plots.sweep([p["parameter"] for p in points], [p["r_mean"] for p in points], [p["r_sd"] for p in points],
+                    output, args.parameter, f"r({args.lag})")
+        write_csv(output.with_suffix(".csv"), points)
+        write_json(data_path, {"parameter": args.parameter, "lag": args.lag, "points": points})
+    elif args.figure == "rt":
+        summary = load_summary(args.inputs[0])
+        csv_path = Path(summary["_path"]).parent / "correlation.csv"
+        import csv as _csv
+        with open(csv_path) as handle:
+            rows = [{k: float(v) if v else float("nan") for k, v in row.items()} for row in _csv.DictReader(handle)]
+        plots.correlation_series(rows, output, summary["parameters"].get("spin_up", 0.0), summary.get("name", ""))
+        write_json(data_path, summary.get("correlation", {}))
+    elif args.figure == "histogram":
+        content = load_summary(Path(args.inputs[0]) / "bubbles.json" if Path(args.inputs[0]).is_dir()
+                               else args.inputs[0])
+        first = content["thresholds"][0]
+        plots.bubble_size_histogram(first["histogram"]["edges"], first["histogram"]["counts"], output)
+        write_json(data_path, {"gas_threshold": first["gas_threshold"], "histogram": first["histogram"]})
+    print(f"wrote {output} and {data_path}")
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    output = refuse_existing_file(args.output, args.overwrite)
+    summaries = [load_summary(path) for path in args.analyses]
+    output.write_text(markdown_report(summaries, output, args.title))
+    print(f"wrote {output} ({len(summaries)} runs)")
+    return 0
+
+
+# --------------------------------------------------------------------------- #
+# Parser and entry point
+# --------------------------------------------------------------------------- #
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with our one-line error style."""
+
+    def error(self, message: str) -> None:  # noqa: D401 - argparse API
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="vibrobed", description="vibroBed post-processing: frames -> r, bubbles, theory, figures")
+    parser.add_argument("--version", action="version", version=f"vibrobed {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+
+    p = sub.add_parser("analyse", aliases=["analyze"], help="correlation + bubbles + figures for one run",
+                       description="Correlation (SPEC §5), bubble statistics and figures of one case or source. "
+                                   "For a case folder the vtkWrite output under postProcessing/ is found and the "
+                                   "frequency read from constant/frameMotionProperties unless given.")
+    _add_source_arguments(p)
+    _add_correlation_arguments(p, frequency_required=False)
+    _add_bubble_arguments(p)
+    _add_output_arguments(p)
+    p.set_defaults(handler=cmd_analyse)
+
+    p = sub.add_parser("correlate", help="Pearson r between frames 2T (and T) apart",
+                       description="SPEC §5 correlation coefficient r(t) at lags of whole periods.")
+    _add_source_arguments(p)
+    _add_correlation_arguments(p, frequency_required=False)
+    _add_output_arguments(p)
+    p.set_defaults(handler=cmd_correlate)
+
+    p = sub.add_parser("bubbles", help="bubble sizes, rise velocity, spacing",
+                       description="Bubble detection, tracking, D_b, u_b, lambda_H, lambda_V (SPEC §5).")
+    _add_source_arguments(p)
+    _add_bubble_arguments(p)
+    p.add_argument("--frequency", type=float, help="vibration frequency [Hz] (spin-up default, snapshot spacing)")
+    p.add_argument("--spin-up", type=float, default=None, help="ignore frames before this time [s]")
+    _add_output_arguments(p)
+    p.set_defaults(handler=cmd_bubbles)
+
+    p = sub.add_parser("theory", help="the analytical resonance model (SPEC §4)",
+                       description="u_b*, f_r*, lambda_V, h_1,c*, C2, C3 of the paper's Eqs. 1-8.")
+    p.add_argument("--Db", type=float, help="bubble diameter D_b [m]")
+    p.add_argument("--eps", type=float, default=theory.EPS_S_MEASURED, help="bed solids fraction (default 0.63)")
+    p.add_argument("--h1c", type=float, help="measured h_1,c [m]: f_r,c* from Eq. 2 with it")
+    p.add_argument("--h", type=float, help="bed height h [m]: f_r* from Eq. 1")
+    p.add_argument("--C1", type=float, default=theory.C1_BUBBLE_RISE, help="Eq. 4 constant (default 0.71)")
+    p.add_argument("--g", type=float, default=theory.GRAVITY, help="gravity [m/s2] (default 9.81)")
+    p.add_argument("--table1", action="store_true", help="recompute the model columns of the paper's Table 1")
+    p.add_argument("--rounded-inputs", action="store_true", help="with --table1: use the printed (rounded) inputs")
+    p.add_argument("--umf-dp", type=float, help="also print the Wen-Yu U_mf for this particle diameter [m]")
+    p.add_argument("--umf-rhop", type=float, default=2500.0, help="particle density for --umf-dp [kg/m3]")
+    p.add_argument("--json", help="write the result as JSON to this file ('-' = stdout)")
+    p.add_argument("--overwrite", action="store_true", help="allow replacing an existing --json file")
+    p.set_defaults(handler=cmd_theory)
+
+    p = sub.add_parser("plot", help="figures from files (frictional curves, sweeps, r(t), histogram)",
+                       description="frictional: frictionalCurves CSV files (Fig. 6G); sweep: analysis folders "
+                                   "(Fig. 3); rt: one analysis folder; histogram: one analysis folder.")
+    p.add_argument("figure", choices=["frictional", "sweep", "rt", "histogram"])
+    p.add_argument("inputs", nargs="+", type=Path, help="CSV files or analysis folders")
+    p.add_argument("--output", "-o", type=Path, required=True, help="PNG to write (JSON beside it)")
+    p.add_argument("--parameter", help="sweep: parameter name in the summaries (e.g. frequency)")
+    p.add_argument("--lag", default="2T", help="sweep: which r (2T or 1T)")
+    p.add_argument("--overwrite", action="store_true")
+    p.set_defaults(handler=cmd_plot)
+
+    p = sub.add_parser("report", help="Markdown report of several analyses",
+                       description="Collect summary.json files of analysis folders into one Markdown table.")
+    p.add_argument("analyses", nargs="+", type=Path, help="analysis folders (or summary.json files)")
+    p.add_argument("--output", "-o", type=Path, required=True, help="Markdown file to write")
+    p.add_argument("--title", default="vibroBed analysis")
+    p.add_argument("--overwrite", action="store_true")
+    p.set_defaults(handler=cmd_report)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except VibrobedError as error:
+        print(f"vibrobed {args.command}: error: {error}", file=sys.stderr)
+        return EXIT_INPUT_ERROR
+    except KeyboardInterrupt:
+        print(f"vibrobed {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

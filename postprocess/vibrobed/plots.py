@@ -1,0 +1,180 @@
+"""vibroBed: figures of the analyses (matplotlib, Agg canvas, no pyplot state).
+
+- snapshot strip with detected bubbles outlined (the paper's Fig. 2B);
+- r(t) for lags 2T and T;
+- r against a swept parameter (Fig. 3);
+- frictional pressure curves P_f(alpha) from ``frictionalCurves`` CSV files (Fig. 6G);
+- bubble-size histogram.
+
+Each function writes a PNG; the callers write the matching JSON/CSV summary.
+
+License: GPL-3.0-or-later
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .bubbles import Detections
+from .errors import VibrobedError
+from .frames import GREY_LEVEL, Frame
+
+FRICTIONAL_COLUMNS = ("alpha", "Pc", "Pf", "PfPrime", "nuf", "muf")
+
+
+def _figure(width: float, height: float):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(width, height), dpi=120)
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def _save(figure, path: Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path)
+    return path
+
+
+def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, title: str = "") -> Path:
+    """Frames side by side, bubbles outlined in red, times above (paper Fig. 2B)."""
+    if not snapshots:
+        raise VibrobedError("no frames to draw in the snapshot strip")
+    grid = snapshots[0][0].grid
+    aspect = (grid.y1 - grid.y0) / (grid.x1 - grid.x0)
+    n = len(snapshots)
+    figure = _figure(1.6 * n + 0.8, 1.6 * aspect + 0.9)
+    axes = figure.subplots(1, n, squeeze=False)[0]
+    extent = (grid.x0, grid.x1, grid.y0, grid.y1)
+    for ax, (frame, found) in zip(axes, snapshots):
+        is_grey = frame.quantity == GREY_LEVEL
+        ax.imshow(frame.data, origin="lower", extent=extent, cmap="gray" if is_grey else "Greys",
+                  vmin=None if is_grey else 0.0, vmax=None if is_grey else 0.65)
+        if found.labels is not None and found.labels.any():
+            ax.contour(grid.x_centres(), grid.y_centres(), (found.labels > 0).astype(float), levels=[0.5],
+                       colors="red", linewidths=0.8)
+        ax.set_title(f"t = {frame.time:.3f} s\n{len(found)} bubbles", fontsize=7)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    if title:
+        figure.suptitle(title, fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)
+
+
+def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: float = 0.0, title: str = "") -> Path:
+    """r(t) for every lag column (r_2T, r_1T, ...), spin-up shaded."""
+    if not rows:
+        raise VibrobedError("no correlation pairs to plot (is the run shorter than the lag?)")
+    figure = _figure(6.0, 3.2)
+    ax = figure.subplots()
+    t = np.array([row["t"] for row in rows])
+    for label in [key for key in rows[0] if key.startswith("r_")]:
+        ax.plot(t, [row[label] for row in rows], lw=1, label=label.replace("r_", "r(") + ")")
+    if spin_up > t.min():
+        ax.axvspan(t.min(), spin_up, color="0.9", label="spin-up")
+    ax.set_xlabel("t [s] (earlier frame)")
+    ax.set_ylabel("Pearson r")
+    ax.set_ylim(-0.2, 1.05)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)
+
+
+def sweep(parameter: Sequence[float], r_mean: Sequence[float], r_sd: Sequence[float | None], path: Path,
+          parameter_label: str, series_label: str = "r(2T)") -> Path:
+    """Mean r (± sd) against a swept parameter (paper Fig. 3)."""
+    order = np.argsort(parameter)
+    x = np.asarray(parameter, dtype=float)[order]
+    y = np.asarray(r_mean, dtype=float)[order]
+    err = np.asarray([np.nan if s is None else s for s in r_sd], dtype=float)[order]
+    figure = _figure(4.5, 3.2)
+    ax = figure.subplots()
+    ax.errorbar(x, y, yerr=np.nan_to_num(err), marker="o", capsize=3, label=series_label)
+    ax.set_xlabel(parameter_label)
+    ax.set_ylabel("correlation coefficient r")
+    ax.set_ylim(0, 1.05)
+    ax.legend(fontsize=7)
+    figure.tight_layout()
+    return _save(figure, path)
+
+
+def read_frictional_csv(path: Path) -> tuple[dict[str, str], dict[str, np.ndarray]]:
+    """Metadata (``# key: value`` lines) and columns of a ``frictionalCurves`` CSV file."""
+    path = Path(path)
+    metadata: dict[str, str] = {}
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as error:
+        raise VibrobedError(f"cannot read {path}: {error.strerror}") from None
+    body = []
+    for line in lines:
+        if line.startswith("#"):
+            key, _, value = line[1:].partition(":")
+            if value:
+                metadata[key.strip()] = value.strip()
+        elif line.strip():
+            body.append(line)
+    if not body:
+        raise VibrobedError(f"{path} has no header row")
+    header = [name.strip() for name in body[0].split(",")]
+    missing = [name for name in FRICTIONAL_COLUMNS if name not in header]
+    if missing:
+        raise VibrobedError(f"{path}: header lacks column(s) {', '.join(missing)} (expected {','.join(FRICTIONAL_COLUMNS)})")
+    try:
+        values = np.array([[float(v) for v in line.split(",")] for line in body[1:]], dtype=float)
+    except ValueError as error:
+        raise VibrobedError(f"{path}: non-numeric value ({error})") from None
+    if values.size == 0 or values.shape[1] != len(header):
+        raise VibrobedError(f"{path}: no data rows, or rows with a column count different from the header")
+    return metadata, {name: values[:, i] for i, name in enumerate(header)}
+
+
+def frictional_curves(paths: Sequence[Path], path: Path) -> tuple[Path, list[dict]]:
+    """P_f against alpha for each CSV (log y-axis, as the paper's Fig. 6G)."""
+    figure = _figure(5.0, 3.6)
+    ax = figure.subplots()
+    described = []
+    for csv_path in paths:
+        metadata, columns = read_frictional_csv(csv_path)
+        positive = columns["Pf"] > 0
+        label = metadata.get("model", Path(csv_path).stem)
+        if "gammaDot" in metadata:
+            label += f" (gammaDot {metadata['gammaDot']})"
+        if positive.any():
+            ax.semilogy(columns["alpha"][positive], columns["Pf"][positive], lw=1.2, label=label)
+        described.append({
+            "file": str(csv_path),
+            "metadata": metadata,
+            "alpha_range": [float(columns["alpha"].min()), float(columns["alpha"].max())],
+            "Pf_max": float(columns["Pf"].max()),
+            "alpha_where_Pf_exceeds_1Pa": (float(columns["alpha"][columns["Pf"] > 1.0].min())
+                                          if (columns["Pf"] > 1.0).any() else None),
+        })
+    ax.set_xlabel(r"solids fraction $\alpha_s$")
+    ax.set_ylabel(r"frictional pressure $P_f$ [Pa]")
+    ax.legend(fontsize=7)
+    figure.tight_layout()
+    return _save(figure, path), described
+
+
+def bubble_size_histogram(edges: Sequence[float], counts: Sequence[int], path: Path, title: str = "") -> Path:
+    edges = np.asarray(edges, dtype=float)
+    counts = np.asarray(counts, dtype=float)
+    used = np.flatnonzero(counts)
+    figure = _figure(4.5, 3.2)
+    ax = figure.subplots()
+    if used.size:
+        last = used[-1] + 2
+        ax.bar(1000 * edges[:-1][:last], counts[:last], width=1000 * np.diff(edges)[:last], align="edge")
+    ax.set_xlabel(r"$D_b$ [mm]")
+    ax.set_ylabel("bubbles (all frames)")
+    ax.set_title(title, fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)

@@ -1,0 +1,428 @@
+/*---------------------------------------------------------------------------*\
+    vibroBed -- CFD-DEM coupling
+    File:     cfdDemCoupling.C
+    Purpose:  Implementation of the gas side of the CFD-DEM coupling.
+    License:  GPL-3.0-or-later
+\*---------------------------------------------------------------------------*/
+
+#include <mpi.h>
+
+#include "cfdDemCoupling.H"
+#include "fvc.H"
+#include "OSspecific.H"
+#include "mathematicalConstants.H"
+#include "zeroGradientFvPatchFields.H"
+
+// * * * * * * * * * * * * * * * Private Functions * * * * * * * * * * * * //
+
+Foam::fileName Foam::cfdDemCoupling::caseDir() const
+{
+    return mesh_.time().rootPath()/mesh_.time().globalCaseName();
+}
+
+
+Foam::fileName Foam::cfdDemCoupling::restartFile(const word& timeName) const
+{
+    return caseDir()/"restart"/("liggghts_" + timeName + ".restart");
+}
+
+
+void Foam::cfdDemCoupling::checkTimeStep() const
+{
+    // Rayleigh time of the smallest parcel (Li et al. 2005 form)
+    scalar Y = dict_.getOrDefault<scalar>("youngsModulus", -1);
+    scalar nu = dict_.getOrDefault<scalar>("poissonsRatio", -1);
+    if (Y <= 0) Y = dem_->youngsModulus();
+    if (nu < 0) nu = dem_->poissonsRatio();
+    if (Y <= 0 || nu < 0 || nu >= 0.5)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "Cannot check the DEM time step: Young's modulus " << Y
+            << " and Poisson ratio " << nu << " are not given in "
+            << "couplingProperties (youngsModulus, poissonsRatio) nor as "
+            << "fix property/global in the LIGGGHTS script"
+            << exit(FatalIOError);
+    }
+    if (parts_.size() == 0) return;
+
+    scalar rMin = GREAT, rhoMin = GREAT;
+    forAll(parts_.d, i)
+    {
+        rMin = min(rMin, 0.5*parts_.d[i]);
+        rhoMin = min(rhoMin, parts_.rho[i]);
+    }
+    const scalar G = Y/(2*(1 + nu));
+    const scalar tR =
+        constant::mathematical::pi*rMin*Foam::sqrt(rhoMin/G)
+       /(0.1631*nu + 0.8766);
+    const scalar dt = dem_->timeStep();
+    Info<< "CFD-DEM: DEM time step " << dt << " s = " << dt/tR
+        << " Rayleigh times (t_R = " << tR << " s for r = " << rMin
+        << " m, rho = " << rhoMin << ", Y = " << Y << ", nu = " << nu
+        << "); limit " << rayleighFraction_ << endl;
+    if (dt > rayleighFraction_*tR)
+    {
+        FatalErrorInFunction
+            << "DEM time step " << dt << " s exceeds rayleighFraction "
+            << rayleighFraction_ << " x Rayleigh time " << tR << " s = "
+            << rayleighFraction_*tR << " s (r = " << rMin << " m, rho = "
+            << rhoMin << " kg/m3, Y = " << Y << " Pa, nu = " << nu << ")."
+            << nl << "Reduce 'timestep' in the LIGGGHTS script or soften Y."
+            << exit(FatalError);
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * //
+
+Foam::cfdDemCoupling::cfdDemCoupling
+(
+    const fvMesh& mesh,
+    const scalar rhoGas,
+    const scalar muGas
+)
+:
+    mesh_(mesh),
+    dict_
+    (
+        IOobject
+        (
+            "couplingProperties",
+            mesh.time().constant(),
+            mesh,
+            IOobject::MUST_READ_IF_MODIFIED,
+            IOobject::NO_WRITE
+        )
+    ),
+    rhoG_(rhoGas),
+    muG_(muGas),
+    couplingInterval_(dict_.get<label>("couplingInterval")),
+    cg_(dict_.getOrDefault<scalar>("coarseGrainingFactor", 1)),
+    minVoidFraction_(dict_.getOrDefault<scalar>("minVoidFraction", 0.2)),
+    rayleighFraction_(dict_.getOrDefault<scalar>("rayleighFraction", 0.2)),
+    dumpInterval_(dict_.getOrDefault<scalar>("particleDumpInterval", 0)),
+    dem_(),
+    voidFraction_(voidFractionModel::New(dict_, mesh)),
+    drag_(dragModel::New(dict_)),
+    pressureGradient_(dict_),
+    nLostTotal_(0),
+    mappedVolume_(0),
+    voidfraction_
+    (
+        IOobject
+        (
+            "voidfraction",
+            mesh.time().timeName(),
+            mesh,
+            IOobject::MUST_READ,
+            IOobject::AUTO_WRITE
+        ),
+        mesh
+    ),
+    Ksl_
+    (
+        IOobject
+        (
+            "Ksl",
+            mesh.time().timeName(),
+            mesh,
+            IOobject::NO_READ,
+            IOobject::AUTO_WRITE
+        ),
+        mesh,
+        dimensionedScalar(dimless/dimTime, Zero),
+        zeroGradientFvPatchScalarField::typeName
+    ),
+    Us_
+    (
+        IOobject
+        (
+            "Us",
+            mesh.time().timeName(),
+            mesh,
+            IOobject::NO_READ,
+            IOobject::AUTO_WRITE
+        ),
+        mesh,
+        dimensionedVector(dimVelocity, Zero),
+        zeroGradientFvPatchVectorField::typeName
+    ),
+    tDEM_(0), tExchange_(0), tMap_(0)
+{
+    if (couplingInterval_ < 1)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "couplingInterval " << couplingInterval_ << " must be >= 1"
+            << exit(FatalIOError);
+    }
+    if (cg_ < 1)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "coarseGrainingFactor " << cg_ << " must be >= 1"
+            << exit(FatalIOError);
+    }
+    if (minVoidFraction_ <= 0 || minVoidFraction_ >= 1)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "minVoidFraction " << minVoidFraction_
+            << " must lie in (0, 1)" << exit(FatalIOError);
+    }
+    if (rayleighFraction_ <= 0 || rayleighFraction_ > 1)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "rayleighFraction " << rayleighFraction_
+            << " must lie in (0, 1]" << exit(FatalIOError);
+    }
+    if (dumpInterval_ < 0)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "particleDumpInterval " << dumpInterval_ << " must be >= 0"
+            << exit(FatalIOError);
+    }
+
+    const Time& runTime = mesh.time();
+    const fileName dir = caseDir();
+    fileName script = dir/dict_.get<fileName>("liggghtsInput");
+    fileName restart;
+    if (runTime.value() > 0)
+    {
+        restart = restartFile(runTime.timeName());
+        if (!isFile(restart))
+        {
+            FatalErrorInFunction
+                << "Start time " << runTime.timeName() << " > 0 but the "
+                << "LIGGGHTS restart file " << restart << " does not exist"
+                << exit(FatalError);
+        }
+        script = dir/dict_.get<fileName>("liggghtsRestartInput");
+        Info<< "CFD-DEM: restarting LIGGGHTS from " << restart << endl;
+    }
+    if (!isFile(script))
+    {
+        FatalIOErrorInFunction(dict_)
+            << "LIGGGHTS input " << script << " not found"
+            << exit(FatalIOError);
+    }
+
+    Info<< "CFD-DEM: starting LIGGGHTS with " << script << endl;
+    dem_.reset(new liggghtsBridge(dir, script, restart));
+
+    if (dumpInterval_ > 0)
+    {
+        const label n =
+            max(label(1), label(std::round(dumpInterval_/dem_->timeStep())));
+        if (Pstream::master()) mkDir(dir/"post");
+        dem_->command
+        (
+            "dump vibroBedDump all custom/vtk " + std::to_string(n) + " "
+          + std::string(dir/"post") + "/particles_*.vtk "
+            "id type x y z vx vy vz fx fy fz radius"
+        );
+        Info<< "CFD-DEM: particle dumps every " << n << " DEM steps to "
+            << dir/"post" << endl;
+    }
+
+    // keep the old-time void fraction for ddt(voidfraction)
+    voidfraction_.oldTime();
+
+    dem_->gather(parts_);
+    Info<< "CFD-DEM: " << parts_.size() << " particles, total volume "
+        << particleVolume() << " m3" << endl;
+    checkTimeStep();
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * //
+
+Foam::scalar Foam::cfdDemCoupling::deltaT() const
+{
+    return couplingInterval_*dem_->timeStep();
+}
+
+
+Foam::scalar Foam::cfdDemCoupling::particleVolume() const
+{
+    scalar V = 0;
+    forAll(parts_.d, i) V += parts_.volume(i);
+    return V;
+}
+
+
+void Foam::cfdDemCoupling::evolve(const vector& gEff)
+{
+    const double t0 = MPI_Wtime();
+    dem_->setGravity(gEff);
+    dem_->run(couplingInterval_);
+    tDEM_ += MPI_Wtime() - t0;
+}
+
+
+void Foam::cfdDemCoupling::update(const volVectorField& U)
+{
+    double t0 = MPI_Wtime();
+    const label nLost = dem_->gather(parts_);
+    tExchange_ += MPI_Wtime() - t0;
+    if (nLost > 0)
+    {
+        nLostTotal_ += nLost;
+        WarningInFunction
+            << nLost << " particles left the DEM domain in this step ("
+            << nLostTotal_ << " in total, " << parts_.size()
+            << " remain) at t = " << mesh_.time().timeName() << endl;
+    }
+
+    t0 = MPI_Wtime();
+    voidFraction_->locateCentres(parts_, centreCell_);
+
+    // particles whose centre no rank holds
+    {
+        List<int> held(parts_.size(), 0);
+        forAll(centreCell_, i) held[i] = (centreCell_[i] >= 0);
+        if (Pstream::parRun())
+        {
+            MPI_Allreduce
+            (
+                MPI_IN_PLACE, held.data(), int(held.size()), MPI_INT,
+                MPI_SUM, MPI_COMM_WORLD
+            );
+        }
+        label nOutside = 0;
+        forAll(held, i) if (held[i] == 0) ++nOutside;
+        if (nOutside > 0)
+        {
+            WarningInFunction
+                << nOutside << " of " << parts_.size() << " particles lie "
+                << "outside the gas mesh at t = " << mesh_.time().timeName()
+                << "; they feel no gas force" << endl;
+        }
+    }
+
+    const scalarField& V = mesh_.V();
+    scalarField solidVolume(mesh_.nCells(), Zero);
+    scalar mapped =
+        voidFraction_->addSolidVolume(parts_, centreCell_, solidVolume);
+    reduce(mapped, sumOp<scalar>());
+    mappedVolume_ = mapped;
+
+    scalarField& eps = voidfraction_.primitiveFieldRef();
+    eps = 1 - solidVolume/V;
+
+    // guards
+    label nLow = 0, worst = -1;
+    scalar epsMin = GREAT;
+    forAll(eps, celli)
+    {
+        if (eps[celli] < epsMin) { epsMin = eps[celli]; worst = celli; }
+        if (eps[celli] < minVoidFraction_) ++nLow;
+    }
+    scalar epsMinAll = epsMin;
+    reduce(epsMinAll, minOp<scalar>());
+    reduce(nLow, sumOp<label>());
+    if (epsMinAll <= 0)
+    {
+        if (epsMin <= 0)
+        {
+            FatalErrorInFunction
+                << "Void fraction " << epsMin << " <= 0 in cell " << worst
+                << " at " << mesh_.C()[worst] << " (solid volume "
+                << solidVolume[worst] << " m3 in a cell of " << V[worst]
+                << " m3) at t = " << mesh_.time().timeName() << nl
+                << "Cells are too small for the parcels: use the divided "
+                << "void-fraction model, larger cells or smaller parcels."
+                << exit(FatalError);
+        }
+        FatalErrorInFunction << "Void fraction <= 0 on another rank"
+            << exit(FatalError);
+    }
+    if (nLow > 0)
+    {
+        WarningInFunction
+            << nLow << " cells have a void fraction below minVoidFraction "
+            << minVoidFraction_ << " (minimum " << epsMinAll << ") at t = "
+            << mesh_.time().timeName() << endl;
+    }
+    voidfraction_.correctBoundaryConditions();
+
+    // per-particle drag coefficients and the gas-side exchange fields
+    const scalar cg3 = cg_*cg_*cg_;
+    C_.setSize(parts_.size());
+    C_ = 0;
+    scalarField CSum(mesh_.nCells(), Zero);
+    vectorField CuSum(mesh_.nCells(), Zero);
+    forAll(centreCell_, i)
+    {
+        const label c = centreCell_[i];
+        if (c < 0) continue;
+        const scalar magUr = mag(U[c] - parts_.v[i]);
+        C_[i] = cg3*drag_->coeff(eps[c], parts_.d[i]/cg_, magUr, rhoG_, muG_);
+        CSum[c] += C_[i];
+        CuSum[c] += C_[i]*parts_.v[i];
+    }
+    Ksl_.primitiveFieldRef() = CSum/(rhoG_*V);
+    Ksl_.correctBoundaryConditions();
+    vectorField& Us = Us_.primitiveFieldRef();
+    forAll(Us, c)
+    {
+        Us[c] = CSum[c] > 0 ? vector(CuSum[c]/CSum[c]) : vector(Zero);
+    }
+    Us_.correctBoundaryConditions();
+    tMap_ += MPI_Wtime() - t0;
+}
+
+
+void Foam::cfdDemCoupling::sendForces
+(
+    const volVectorField& U,
+    const volScalarField& p
+)
+{
+    double t0 = MPI_Wtime();
+    // p is kinematic (p/rho_g)
+    const volVectorField gradp(rhoG_*fvc::grad(p));
+
+    List<double> F(3*parts_.size(), 0.0);
+    forAll(centreCell_, i)
+    {
+        const label c = centreCell_[i];
+        if (c < 0) continue;
+        const vector Fi =
+            C_[i]*(U[c] - parts_.v[i])
+          + pressureGradient_.force(parts_.volume(i), gradp[c]);
+        F[3*i] = Fi.x(); F[3*i + 1] = Fi.y(); F[3*i + 2] = Fi.z();
+    }
+    tMap_ += MPI_Wtime() - t0;
+
+    t0 = MPI_Wtime();
+    if (Pstream::parRun())
+    {
+        MPI_Allreduce
+        (
+            MPI_IN_PLACE, F.data(), int(F.size()), MPI_DOUBLE, MPI_SUM,
+            MPI_COMM_WORLD
+        );
+    }
+    vectorField Fv(parts_.size());
+    forAll(Fv, i) Fv[i] = vector(F[3*i], F[3*i + 1], F[3*i + 2]);
+    dem_->setForces(parts_, Fv);
+    tExchange_ += MPI_Wtime() - t0;
+}
+
+
+void Foam::cfdDemCoupling::write()
+{
+    if (mesh_.time().writeTime())
+    {
+        if (Pstream::master()) mkDir(caseDir()/"restart");
+        dem_->writeRestart(restartFile(mesh_.time().timeName()));
+    }
+}
+
+
+void Foam::cfdDemCoupling::printTimings() const
+{
+    Info<< "CFD-DEM timings [s]: DEM " << tDEM_ << ", exchange "
+        << tExchange_ << ", mapping/forces " << tMap_ << endl;
+}
+
+
+// ************************************************************************* //

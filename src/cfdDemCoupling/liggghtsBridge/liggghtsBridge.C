@@ -1,0 +1,304 @@
+/*---------------------------------------------------------------------------*\
+    vibroBed -- CFD-DEM coupling
+    File:     liggghtsBridge.C
+    Purpose:  Implementation of the in-process LIGGGHTS bridge.
+    License:  GPL-3.0-or-later
+\*---------------------------------------------------------------------------*/
+
+#include <mpi.h>
+
+#include "liggghtsBridge.H"
+#include "error.H"
+#include "IOstreams.H"
+#include "mathematicalConstants.H"
+
+// LIGGGHTS (Debian libliggghts-dev, /usr/include/liggghts)
+#include "lammps.h"
+#include "input.h"
+#include "atom.h"
+#include "update.h"
+#include "modify.h"
+#include "fix.h"
+#include "fix_property_atom.h"
+#include "fix_property_global.h"
+
+#include <vector>
+#include <sstream>
+#include <iomanip>
+
+// * * * * * * * * * * * * * * * Private Functions * * * * * * * * * * * * //
+
+void Foam::liggghtsBridge::findDragFix()
+{
+    LAMMPS_NS::Fix* f = lmp_->modify->find_fix_property
+    (
+        "dragforce", "property/atom", "vector", 0, 0, "vibroBed", false
+    );
+    if (!f)
+    {
+        FatalErrorInFunction
+            << "The LIGGGHTS script declares no per-atom property 'dragforce'."
+            << nl << "Add to it:" << nl
+            << "    fix cfd  all couple/cfd couple_every 1 mpi" << nl
+            << "    fix cfd2 all couple/cfd/force" << nl
+            << exit(FatalError);
+    }
+    dragFix_ = static_cast<void*>(f);
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * //
+
+Foam::liggghtsBridge::liggghtsBridge
+(
+    const fileName& caseDir,
+    const fileName& script,
+    const fileName& restartFile
+)
+:
+    lmp_(nullptr),
+    ownsMPI_(false),
+    nPrevious_(-1),
+    dragFix_(nullptr)
+{
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised)
+    {
+        MPI_Init(nullptr, nullptr);
+        ownsMPI_ = true;
+    }
+
+    const std::string screen = caseDir/"log.liggghts.screen";
+    const std::string log = caseDir/"log.liggghts";
+    // never "-screen none": it crashes the 3.8 library
+    std::vector<std::string> args
+        {"liggghts", "-screen", screen, "-log", log};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(&a[0]);
+    int argc = argv.size();
+    char** argvp = argv.data();
+
+    lmp_ = new LAMMPS_NS::LAMMPS(argc, argvp, MPI_COMM_WORLD);
+
+    // scripts refer to files relative to the case
+    {
+        std::ostringstream os;
+        os << "variable vibroBed_case string " << std::string(caseDir);
+        command(os.str());
+    }
+    if (!restartFile.empty())
+    {
+        std::ostringstream os;
+        os << "variable vibroBed_restartFile string "
+           << std::string(restartFile);
+        command(os.str());
+    }
+
+    lmp_->input->file(std::string(script).c_str());
+
+    // container-frame gravity, driven by variables the solver updates
+    command("variable vibroBed_gx equal 0");
+    command("variable vibroBed_gy equal 0");
+    command("variable vibroBed_gz equal -1");
+    command("variable vibroBed_gm equal 0");
+    command
+    (
+        "fix vibroBedGravity all gravity v_vibroBed_gm vector "
+        "v_vibroBed_gx v_vibroBed_gy v_vibroBed_gz"
+    );
+
+    findDragFix();
+}
+
+
+// * * * * * * * * * * * * * * * * Destructor  * * * * * * * * * * * * * * //
+
+Foam::liggghtsBridge::~liggghtsBridge()
+{
+    delete lmp_;
+    if (ownsMPI_)
+    {
+        int finalised = 0;
+        MPI_Finalized(&finalised);
+        if (!finalised) MPI_Finalize();
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * //
+
+void Foam::liggghtsBridge::command(const std::string& cmd)
+{
+    lmp_->input->one(cmd.c_str());
+}
+
+
+void Foam::liggghtsBridge::run(const label nSteps)
+{
+    std::ostringstream os;
+    os << "run " << nSteps << " pre no post no";
+    command(os.str());
+}
+
+
+Foam::scalar Foam::liggghtsBridge::timeStep() const
+{
+    return lmp_->update->dt;
+}
+
+
+Foam::label Foam::liggghtsBridge::timeStepIndex() const
+{
+    return label(lmp_->update->ntimestep);
+}
+
+
+void Foam::liggghtsBridge::setGravity(const vector& g)
+{
+    const scalar m = mag(g);
+    const vector e = (m > VSMALL) ? g/m : vector(0, 0, -1);
+    std::ostringstream os;
+    os << std::setprecision(17);
+    os.str(""); os << "variable vibroBed_gx equal " << e.x(); command(os.str());
+    os.str(""); os << "variable vibroBed_gy equal " << e.y(); command(os.str());
+    os.str(""); os << "variable vibroBed_gz equal " << e.z(); command(os.str());
+    os.str(""); os << "variable vibroBed_gm equal " << m; command(os.str());
+}
+
+
+Foam::label Foam::liggghtsBridge::gather(particleSet& parts)
+{
+    LAMMPS_NS::Atom& atom = *lmp_->atom;
+    const int nLocal = atom.nlocal;
+    const int nVal = 9;
+
+    std::vector<double> sendBuf(size_t(nLocal)*nVal);
+    for (int i = 0; i < nLocal; ++i)
+    {
+        double* b = &sendBuf[size_t(i)*nVal];
+        const double r = atom.radius[i];
+        b[0] = atom.x[i][0]; b[1] = atom.x[i][1]; b[2] = atom.x[i][2];
+        b[3] = atom.v[i][0]; b[4] = atom.v[i][1]; b[5] = atom.v[i][2];
+        b[6] = r;
+        b[7] = atom.rmass[i]/(4.0/3.0*constant::mathematical::pi*r*r*r);
+        b[8] = atom.tag[i];
+    }
+
+    int nProcs = 1, myRank = 0;
+    MPI_Comm_size(MPI_COMM_WORLD, &nProcs);
+    MPI_Comm_rank(MPI_COMM_WORLD, &myRank);
+
+    std::vector<int> counts(nProcs), displs(nProcs);
+    MPI_Allgather(&nLocal, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    int nTotal = 0;
+    for (int p = 0; p < nProcs; ++p)
+    {
+        displs[p] = nTotal;
+        nTotal += counts[p];
+    }
+    parts.localStart = displs[myRank];
+    parts.localSize = nLocal;
+
+    std::vector<int> countsV(nProcs), displsV(nProcs);
+    for (int p = 0; p < nProcs; ++p)
+    {
+        countsV[p] = counts[p]*nVal;
+        displsV[p] = displs[p]*nVal;
+    }
+    std::vector<double> recvBuf(size_t(nTotal)*nVal);
+    MPI_Allgatherv
+    (
+        sendBuf.data(), nLocal*nVal, MPI_DOUBLE,
+        recvBuf.data(), countsV.data(), displsV.data(), MPI_DOUBLE,
+        MPI_COMM_WORLD
+    );
+
+    parts.x.setSize(nTotal);
+    parts.v.setSize(nTotal);
+    parts.d.setSize(nTotal);
+    parts.rho.setSize(nTotal);
+    parts.tag.setSize(nTotal);
+    for (int i = 0; i < nTotal; ++i)
+    {
+        const double* b = &recvBuf[size_t(i)*nVal];
+        parts.x[i] = point(b[0], b[1], b[2]);
+        parts.v[i] = vector(b[3], b[4], b[5]);
+        parts.d[i] = 2*b[6];
+        parts.rho[i] = b[7];
+        parts.tag[i] = label(b[8]);
+    }
+
+    label nLost = 0;
+    if (nPrevious_ >= 0 && nTotal < nPrevious_)
+    {
+        nLost = nPrevious_ - nTotal;
+    }
+    nPrevious_ = nTotal;
+    return nLost;
+}
+
+
+void Foam::liggghtsBridge::setForces
+(
+    const particleSet& parts,
+    const vectorField& F
+)
+{
+    LAMMPS_NS::FixPropertyAtom* fix =
+        static_cast<LAMMPS_NS::FixPropertyAtom*>(dragFix_);
+    double** f = fix->array_atom;
+    const int nLocal = lmp_->atom->nlocal;
+    if (nLocal != parts.localSize)
+    {
+        FatalErrorInFunction
+            << "LIGGGHTS holds " << nLocal << " local atoms but "
+            << parts.localSize << " were gathered" << exit(FatalError);
+    }
+    for (int i = 0; i < nLocal; ++i)
+    {
+        const vector& Fi = F[parts.localStart + i];
+        f[i][0] = Fi.x(); f[i][1] = Fi.y(); f[i][2] = Fi.z();
+    }
+}
+
+
+Foam::scalar Foam::liggghtsBridge::youngsModulus() const
+{
+    LAMMPS_NS::Fix* f = lmp_->modify->find_fix_property
+    (
+        "youngsModulus", "property/global", "peratomtype", 0, 0,
+        "vibroBed", false
+    );
+    if (!f) return -1;
+    LAMMPS_NS::FixPropertyGlobal* g =
+        static_cast<LAMMPS_NS::FixPropertyGlobal*>(f);
+    scalar Y = -1;
+    for (int i = 0; i < lmp_->atom->ntypes; ++i) Y = max(Y, g->compute_vector(i));
+    return Y;
+}
+
+
+Foam::scalar Foam::liggghtsBridge::poissonsRatio() const
+{
+    LAMMPS_NS::Fix* f = lmp_->modify->find_fix_property
+    (
+        "poissonsRatio", "property/global", "peratomtype", 0, 0,
+        "vibroBed", false
+    );
+    if (!f) return -1;
+    LAMMPS_NS::FixPropertyGlobal* g =
+        static_cast<LAMMPS_NS::FixPropertyGlobal*>(f);
+    scalar nu = -1;
+    for (int i = 0; i < lmp_->atom->ntypes; ++i) nu = max(nu, g->compute_vector(i));
+    return nu;
+}
+
+
+void Foam::liggghtsBridge::writeRestart(const fileName& file)
+{
+    command("write_restart " + std::string(file));
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,101 @@
+/*---------------------------------------------------------------------------*\
+    vibroBed -- CFD-DEM coupling
+    File:     voidFractionModel.C
+    Purpose:  Base class of the void-fraction models: selection and the
+              particle-to-cell search.
+    License:  GPL-3.0-or-later
+\*---------------------------------------------------------------------------*/
+
+#include "voidFractionModel.H"
+
+namespace Foam
+{
+    defineTypeNameAndDebug(voidFractionModel, 0);
+    defineRunTimeSelectionTable(voidFractionModel, dictionary);
+}
+
+
+Foam::voidFractionModel::voidFractionModel
+(
+    const dictionary& dict,
+    const fvMesh& mesh
+)
+:
+    dict_(dict),
+    mesh_(mesh),
+    bounds_(mesh.points(), false)
+{
+    // tolerance for points on the outer faces
+    bounds_.inflate(1e-9);
+}
+
+
+Foam::autoPtr<Foam::voidFractionModel> Foam::voidFractionModel::New
+(
+    const dictionary& dict,
+    const fvMesh& mesh
+)
+{
+    const word modelType(dict.get<word>("voidFractionModel"));
+
+    Info<< "Selecting voidFractionModel " << modelType << endl;
+
+    auto cstrIter = dictionaryConstructorTablePtr_->cfind(modelType);
+
+    if (!cstrIter.found())
+    {
+        FatalIOErrorInFunction(dict)
+            << "Unknown voidFractionModel " << modelType << nl
+            << "Valid models: " << dictionaryConstructorTablePtr_->sortedToc()
+            << exit(FatalIOError);
+    }
+
+    return autoPtr<voidFractionModel>(cstrIter()(dict, mesh));
+}
+
+
+Foam::label Foam::voidFractionModel::locate
+(
+    const point& p,
+    const label hint
+) const
+{
+    if (!bounds_.contains(p))
+    {
+        return -1;
+    }
+    if (hint >= 0)
+    {
+        if (mesh_.pointInCell(p, hint, polyMesh::FACE_DIAG_TRIS))
+        {
+            return hint;
+        }
+        for (const label nb : mesh_.cellCells()[hint])
+        {
+            if (mesh_.pointInCell(p, nb, polyMesh::FACE_DIAG_TRIS))
+            {
+                return nb;
+            }
+        }
+    }
+    return mesh_.findCell(p, polyMesh::FACE_DIAG_TRIS);
+}
+
+
+void Foam::voidFractionModel::locateCentres
+(
+    const particleSet& parts,
+    labelList& cells
+) const
+{
+    const label n = parts.size();
+    const labelList hints(cells.size() == n ? cells : labelList(n, -1));
+    cells.setSize(n);
+    for (label i = 0; i < n; ++i)
+    {
+        cells[i] = locate(parts.x[i], hints[i]);
+    }
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,129 @@
+"""vibroBed: sweeps generate one case per point, resume, and tabulate the summaries.
+
+The cases run a fake command (a few lines of Python standing in for Allrun) so the
+resume logic is tested in a second; a real run is covered by tests/tutorials.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import csv
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from vibrobed_cases import ParamError
+from vibrobed_cases.cli import main
+from vibrobed_cases.sweep import MARKER, load_sweep, run_sweep
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "cases" / "examples" / "vibratedBed.toml"
+
+# stands in for Allrun: logs its run, fails once where told to, writes a summary from the case
+FAKE = """
+import json, os, pathlib, sys
+case = pathlib.Path.cwd()
+with open(case.parent.parent / "runs.log", "a") as fh:
+    fh.write(case.name + "\\n")
+flag = case.parent.parent / ("fail-" + case.name)
+if flag.exists():
+    flag.unlink()
+    sys.exit(3)
+rec = json.loads((case / "vibrobed-case.json").read_text())
+f = rec["parameters"]["vibration"]["frequency"]
+(case / "analysis").mkdir(exist_ok=True)
+(case / "analysis" / "summary.json").write_text(json.dumps(
+    {"correlation": {"r_2T": round(1 - abs(f - 5) / 10, 3)}, "bubbles": {"count": int(f)}}))
+"""
+
+
+@pytest.fixture
+def sweep_file(tmp_path: Path) -> Path:
+    (tmp_path / "fake.py").write_text(FAKE)
+    s = tmp_path / "freq.toml"
+    s.write_text(f"""
+base = "{EXAMPLE}"
+output = "cases"
+command = "{sys.executable} ../../fake.py"
+nice = 0
+jobs = 1
+[set]
+"time.end_periods" = 2
+[vary]
+"vibration.frequency" = [4, 5, 6]
+"flow.U_Umf" = [1.2, 1.4]
+""")
+    return s
+
+
+def runs(tmp_path: Path) -> list[str]:
+    log = tmp_path / "runs.log"
+    return log.read_text().split() if log.exists() else []
+
+
+def test_sweep_runs_resumes_and_tabulates(tmp_path, sweep_file):
+    sw = load_sweep(sweep_file)
+    assert len(sw.cases) == 6
+    names = [c.name for c in sw.cases]
+    assert names[0] == "frequency4_U_Umf1.2" and len(set(names)) == 6
+    # one case fails ("interrupted") the first time
+    (tmp_path / "fail-frequency5_U_Umf1.4").write_text("")
+    lines: list[str] = []
+    run_sweep(sw, say=lines.append)
+    assert sorted(runs(tmp_path)) == sorted(names)
+    assert not (tmp_path / "cases" / "frequency5_U_Umf1.4" / MARKER).exists()
+    assert any("failed" in line for line in lines) and "6 to run" in lines[0]
+    # the second call reruns the failed case only
+    (tmp_path / "runs.log").unlink()
+    lines.clear()
+    run_sweep(load_sweep(sweep_file), say=lines.append)
+    assert runs(tmp_path) == ["frequency5_U_Umf1.4"]
+    assert "5 finished earlier" in lines[0]
+    # a third call runs nothing
+    (tmp_path / "runs.log").unlink()
+    table = run_sweep(load_sweep(sweep_file), say=lambda s: None)
+    assert runs(tmp_path) == []
+    rows = list(csv.DictReader(open(table)))
+    assert len(rows) == 6
+    for row in rows:
+        f = float(row["vibration.frequency"])
+        assert float(row["correlation.r_2T"]) == pytest.approx(1 - abs(f - 5) / 10)
+        assert int(row["bubbles.count"]) == int(f)
+        assert float(row["U"]) == pytest.approx(float(row["flow.U_Umf"]) * float(row["Umf"]))
+        assert float(row["Gamma"]) == pytest.approx(4.5e-3 * (2 * 3.141592653589793 * f) ** 2
+                                                    / 9.81)
+    # every case carries the sweep's fixed override
+    rec = json.loads((tmp_path / "cases" / names[0] / "vibrobed-case.json").read_text())
+    assert rec["parameters"]["time"]["end_periods"] == 2
+
+
+def test_changed_parameters_invalidate_a_finished_case(tmp_path, sweep_file):
+    run_sweep(load_sweep(sweep_file), say=lambda s: None)
+    (tmp_path / "runs.log").unlink()
+    # a different fixed override changes every case: all rerun
+    run_sweep(load_sweep(sweep_file, ["time.end_periods=3"]), say=lambda s: None)
+    assert len(runs(tmp_path)) == 6
+
+
+def test_zip_combination_and_dry_run(tmp_path, sweep_file):
+    text = sweep_file.read_text().replace('jobs = 1', 'jobs = 1\ncombine = "zip"')
+    text = text.replace('"flow.U_Umf" = [1.2, 1.4]', '"flow.U_Umf" = [1.2, 1.4, 1.6]')
+    sweep_file.write_text(text)
+    assert main(["sweep", str(sweep_file), "--dry-run"]) == 0
+    made = sorted(p.name for p in (tmp_path / "cases").iterdir())
+    assert made == ["frequency4_U_Umf1.2", "frequency5_U_Umf1.4", "frequency6_U_Umf1.6"]
+    assert runs(tmp_path) == []
+    assert all((tmp_path / "cases" / m / "Allrun").exists() for m in made)
+
+
+def test_bad_sweep_files(tmp_path, sweep_file):
+    sweep_file.write_text('typo = 1\n' + sweep_file.read_text())
+    with pytest.raises(ParamError) as info:
+        load_sweep(sweep_file)
+    assert any(p.startswith("typo:") for p in info.value.problems)
+    bad = tmp_path / "neg.toml"
+    bad.write_text(f'base = "{EXAMPLE}"\n[vary]\n"vibration.amplitude" = [0.001, -0.002]\n')
+    with pytest.raises(ParamError) as info:
+        load_sweep(bad)
+    assert any("vibration.amplitude" in p and "amplitude-0.002" in p for p in info.value.problems)

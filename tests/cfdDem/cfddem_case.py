@@ -1,0 +1,384 @@
+"""vibroBed tests: writer of small vibratedCfdDemFoam cases (box, gas, LIGGGHTS input).
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+HEADER = """FoamFile
+{{
+    version 2.0;
+    format ascii;
+    class {cls};
+    object {obj};
+}}
+"""
+
+
+@dataclass
+class CfdDemCase:
+    """Parameters of a box-shaped CFD-DEM case (y is up, gas enters at y = 0)."""
+
+    size: tuple[float, float, float] = (8.4e-3, 27.3e-3, 8.4e-3)
+    cells: tuple[int, int, int] = (4, 13, 4)
+    u_in: float = 0.0                      # superficial inlet velocity [m/s]
+    closed_bottom: bool = False            # wall instead of an inlet at y = 0
+    d: float = 1e-3                        # parcel diameter [m]
+    rho_p: float = 2500.0
+    youngs: float = 5e6
+    poisson: float = 0.3
+    dt_dem: float = 1e-5
+    coupling_interval: int = 10
+    end_time: float = 0.02
+    write_interval: float = 0.01
+    drag: str = "GidaspowErgunWenYu"
+    void_fraction: str = "centre"
+    coarse_graining: float = 1.0
+    floor: float = 2.1e-3                  # LIGGGHTS floor above the inlet [m]
+    lattice_spacing: float = 1.05e-3       # simple-cubic bed; 0: no lattice
+    bed_height: float = 8.4e-3             # lattice fills [floor, floor + bed_height]
+    single: tuple[float, float, float] | None = None   # one particle at this point
+    probes: list[tuple[float, float, float]] = field(default_factory=list)
+    frame: dict | None = None              # sinusoidalCoeffs entries
+    rayleigh_fraction: float = 0.2
+    dump_text_every: int = 0               # LIGGGHTS text dump every n steps
+    write_format: str = "ascii"
+    extra_liggghts: str = ""
+
+    # ------------------------------------------------------------------ files
+    def write(self, case: Path) -> Path:
+        case = Path(case)
+        for sub in ("system", "constant", "0"):
+            (case / sub).mkdir(parents=True, exist_ok=True)
+        files = {
+            "system/blockMeshDict": self._block_mesh(),
+            "system/controlDict": self._control_dict(),
+            "system/fvSchemes": FV_SCHEMES,
+            "system/fvSolution": FV_SOLUTION,
+            "system/decomposeParDict": self._decompose(),
+            "constant/transportProperties": HEADER.format(cls="dictionary", obj="transportProperties")
+            + "nu [0 2 -1 0 0 0 0] 1.5e-05;\nrho [1 -3 0 0 0 0 0] 1.2;\n",
+            "constant/g": HEADER.format(cls="uniformDimensionedVectorField", obj="g")
+            + "dimensions [0 1 -2 0 0 0 0];\nvalue (0 -9.81 0);\n",
+            "constant/couplingProperties": self._coupling(),
+            "0/U": self._field_u(),
+            "0/p": self._field_p(),
+            "0/voidfraction": self._field_eps(),
+            "in.liggghts": self._liggghts(restart=False),
+            "in.liggghts.restart": self._liggghts(restart=True),
+        }
+        if self.frame is not None:
+            coeffs = "\n".join(f"    {k} {v};" for k, v in self.frame.items())
+            files["constant/frameMotionProperties"] = (
+                HEADER.format(cls="dictionary", obj="frameMotionProperties")
+                + f"frameMotion sinusoidal;\nsinusoidalCoeffs\n{{\n{coeffs}\n}}\n"
+            )
+        for name, text in files.items():
+            (case / name).write_text(text)
+        return case
+
+    def _block_mesh(self) -> str:
+        lx, ly, lz = self.size
+        nx, ny, nz = self.cells
+        bottom = "wall walls" if self.closed_bottom else "patch inlet"
+        return HEADER.format(cls="dictionary", obj="blockMeshDict") + f"""
+vertices ( (0 0 0) ({lx} 0 0) ({lx} {ly} 0) (0 {ly} 0)
+           (0 0 {lz}) ({lx} 0 {lz}) ({lx} {ly} {lz}) (0 {ly} {lz}) );
+blocks ( hex (0 1 2 3 4 5 6 7) ({nx} {ny} {nz}) simpleGrading (1 1 1) );
+boundary
+(
+    inlet  {{ type {bottom.split()[0]}; faces ((0 4 5 1)); }}
+    outlet {{ type patch; faces ((3 2 6 7)); }}
+    walls  {{ type wall; faces ((0 3 7 4) (1 5 6 2) (0 1 2 3) (4 7 6 5)); }}
+);
+"""
+
+    def _control_dict(self) -> str:
+        probes = ""
+        if self.probes:
+            pts = " ".join(f"({x} {y} {z})" for x, y, z in self.probes)
+            probes = f"""
+functions
+{{
+    probes
+    {{
+        type probes;
+        libs ("libsampling.so");
+        writeControl timeStep;
+        writeInterval 1;
+        fields (p voidfraction U);
+        probeLocations ({pts});
+    }}
+}}
+"""
+        return HEADER.format(cls="dictionary", obj="controlDict") + f"""
+application vibratedCfdDemFoam;
+startFrom latestTime;
+startTime 0;
+stopAt endTime;
+endTime {self.end_time};
+deltaT {self.dt_dem * self.coupling_interval};
+writeControl runTime;
+writeInterval {self.write_interval};
+purgeWrite 0;
+writeFormat {self.write_format};
+writePrecision 17;
+writeCompression off;
+timeFormat general;
+timePrecision 8;
+runTimeModifiable false;
+{probes}
+"""
+
+    def _decompose(self) -> str:
+        return HEADER.format(cls="dictionary", obj="decomposeParDict") + """
+numberOfSubdomains 2;
+method simple;
+coeffs { n (1 2 1); }
+"""
+
+    def _coupling(self) -> str:
+        return HEADER.format(cls="dictionary", obj="couplingProperties") + f"""
+liggghtsInput           "in.liggghts";
+liggghtsRestartInput    "in.liggghts.restart";
+couplingInterval        {self.coupling_interval};
+voidFractionModel       {self.void_fraction};
+dividedCoeffs {{ subPointRadius 0.75; smoothingPasses 0; }}
+dragModel               {self.drag};
+pressureGradientForce   on;
+coarseGrainingFactor    {self.coarse_graining};
+minVoidFraction         0.2;
+rayleighFraction        {self.rayleigh_fraction};
+particleDumpInterval    0;
+"""
+
+    def _field_u(self) -> str:
+        inlet = (
+            "inlet { type noSlip; }"
+            if self.closed_bottom
+            else f"inlet {{ type fixedValue; value uniform (0 {self.u_in} 0); }}"
+        )
+        return HEADER.format(cls="volVectorField", obj="U") + f"""
+dimensions [0 1 -1 0 0 0 0];
+internalField uniform (0 {self.u_in} 0);
+boundaryField
+{{
+    {inlet}
+    outlet {{ type pressureInletOutletVelocity; value uniform (0 0 0); }}
+    walls {{ type slip; }}
+}}
+"""
+
+    def _field_p(self) -> str:
+        return HEADER.format(cls="volScalarField", obj="p") + """
+dimensions [0 2 -2 0 0 0 0];
+internalField uniform 0;
+boundaryField
+{
+    inlet { type zeroGradient; }
+    outlet { type fixedValue; value uniform 0; }
+    walls { type zeroGradient; }
+}
+"""
+
+    def _field_eps(self) -> str:
+        inlet = "zeroGradient" if self.closed_bottom else "fixedValue; value uniform 1"
+        return HEADER.format(cls="volScalarField", obj="voidfraction") + f"""
+dimensions [0 0 0 0 0 0 0];
+internalField uniform 1;
+boundaryField
+{{
+    inlet {{ type {inlet}; }}
+    outlet {{ type zeroGradient; }}
+    walls {{ type zeroGradient; }}
+}}
+"""
+
+    def _liggghts(self, restart: bool) -> str:
+        lx, ly, lz = self.size
+        walls = "\n".join(
+            f"fix w{i} all wall/gran model hertz tangential history primitive type 1 {p} {v}"
+            for i, (p, v) in enumerate(
+                [("xplane", 0.0), ("xplane", lx), ("yplane", self.floor),
+                 ("yplane", ly), ("zplane", 0.0), ("zplane", lz)]
+            )
+        )
+        materials = f"""fix m1 all property/global youngsModulus peratomtype {self.youngs}
+fix m2 all property/global poissonsRatio peratomtype {self.poisson}
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.9
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+"""
+        if restart:
+            setup = "read_restart ${vibroBed_restartFile}\n"
+            creation = ""
+        else:
+            setup = f"""atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region domain block 0 {lx} {self.floor} {ly} 0 {lz} units box
+create_box 1 domain
+"""
+            creation = ""
+            if self.single is not None:
+                x, y, z = self.single
+                creation = f"create_atoms 1 single {x} {y} {z} units box\n"
+            elif self.lattice_spacing > 0:
+                a = self.lattice_spacing
+                top = self.floor + self.bed_height
+                creation = (
+                    f"lattice sc {a} origin 0.5 0.5 0.5\n"
+                    f"region bed block 0 {lx} {self.floor} {top} 0 {lz} units box\n"
+                    "create_atoms 1 region bed units box\n"
+                )
+                # shift the lattice up onto the floor region
+                creation = creation.replace(
+                    "origin 0.5 0.5 0.5",
+                    f"origin 0.5 {0.5 + (self.floor / a) % 1.0:.12f} 0.5",
+                )
+            creation += f"set group all diameter {self.d} density {self.rho_p}\n"
+        dump = ""
+        if self.dump_text_every > 0:
+            dump = (
+                f"dump dtxt all custom {self.dump_text_every} ${{vibroBed_case}}/particles_*.txt "
+                "id x y z vx vy vz radius\ndump_modify dtxt sort id\n"
+            )
+        return f"""# vibroBed test case (generated)
+{setup}neighbor {0.2 * self.d} bin
+neigh_modify delay 0
+{materials}pair_style gran model hertz tangential history
+pair_coeff * *
+timestep {self.dt_dem}
+{walls}
+{creation}fix integr all nve/sphere
+fix cfd all couple/cfd couple_every {self.coupling_interval} mpi
+fix cfd2 all couple/cfd/force
+thermo_style custom step atoms ke
+thermo 10000
+thermo_modify lost ignore norm no
+{dump}{self.extra_liggghts}
+"""
+
+
+FV_SCHEMES = HEADER.format(cls="dictionary", obj="fvSchemes") + """
+ddtSchemes { default Euler; }
+gradSchemes { default Gauss linear; }
+divSchemes
+{
+    default none;
+    div(phi,U) Gauss upwind;
+    div((epsNu*dev2(T(grad(U))))) Gauss linear;
+}
+laplacianSchemes { default Gauss linear corrected; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+"""
+
+FV_SOLUTION = HEADER.format(cls="dictionary", obj="fvSolution") + """
+solvers
+{
+    p { solver PCG; preconditioner DIC; tolerance 1e-10; relTol 0; }
+    pFinal { $p; }
+    U { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-10; relTol 0; }
+}
+PISO
+{
+    nCorrectors 2;
+    nNonOrthogonalCorrectors 0;
+    momentumPredictor yes;
+    pRefCell 0;
+    pRefValue 0;
+}
+"""
+
+
+# ---------------------------------------------------------------- readers
+def read_probes(case: Path, field: str) -> tuple[np.ndarray, np.ndarray]:
+    """Time and values (one column per probe) of probes/<t>/<field>, all restarts."""
+    rows: dict[float, list[float]] = {}
+    for path in sorted((Path(case) / "postProcessing" / "probes").glob(f"*/{field}")):
+        for line in path.read_text().splitlines():
+            if not line.strip() or line.startswith("#"):
+                continue
+            clean = line.replace("(", " ").replace(")", " ").split()
+            rows[float(clean[0])] = [float(v) for v in clean[1:]]
+    t = np.array(sorted(rows))
+    return t, np.array([rows[k] for k in t])
+
+
+def read_internal_field(path: Path) -> np.ndarray:
+    """internalField of an ascii OpenFOAM field file (uniform or nonuniform)."""
+    text = Path(path).read_text()
+    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
+    if m:
+        vals = m.group(1).replace("(", " ").replace(")", " ").split()
+        return np.array([float(v) for v in vals])
+    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
+    if not m:
+        raise ValueError(f"no internalField in {path}")
+    kind, n, body = m.group(1), int(m.group(2)), m.group(3)
+    nums = np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float)
+    return nums.reshape(n, -1) if kind == "vector" else nums
+
+
+def read_text_dump(path: Path) -> np.ndarray:
+    """Rows (id x y z vx vy vz radius) of a LIGGGHTS 'dump custom' text file."""
+    lines = Path(path).read_text().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
+    return np.array([[float(v) for v in l.split()] for l in lines[start:] if l.strip()])
+
+
+def ergun_gradient(eps: float, u: float, d: float, mu: float = 1.8e-5, rho: float = 1.2) -> float:
+    """Ergun pressure gradient [Pa/m] for superficial velocity u."""
+    return 150 * (1 - eps) ** 2 * mu * u / (eps**3 * d**2) + 1.75 * (1 - eps) * rho * u**2 / (eps**3 * d)
+
+
+def terminal_velocity(coeff, d: float, rho_p: float, eps: float = 1.0, rho: float = 1.2,
+                      mu: float = 1.8e-5, g: float = 9.81) -> float:
+    """Slip speed w where coeff(eps, d, w) * w = (rho_p - rho) g V (bisection)."""
+    weight = (rho_p - rho) * g * math.pi / 6 * d**3
+    lo, hi = 1e-9, 100.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if coeff(eps, d, mid, rho, mu) * mid > weight:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+# independent Python forms of the three drag laws, per-particle coefficient [kg/s]
+def c_gidaspow(eps, d, w, rho, mu):
+    vp = math.pi / 6 * d**3
+    if eps < 0.8:
+        return vp * (150 * (1 - eps) * mu / (eps * d * d) + 1.75 * rho * w / d)
+    re = eps * rho * w * d / mu
+    cd = 24 / re * (1 + 0.15 * re**0.687) if re < 1000 else 0.44
+    return vp * 0.75 * cd * w * eps * rho / d * eps**-2.65
+
+
+def c_difelice(eps, d, w, rho, mu):
+    re = eps * rho * w * d / mu
+    chi = 3.7 - 0.65 * math.exp(-0.5 * (1.5 - math.log10(re)) ** 2)
+    cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
+    return 0.5 * cd * w * rho * math.pi * d * d / 4 * eps ** (2 - chi)
+
+
+def c_beetstra(eps, d, w, rho, mu):
+    phi = 1 - eps
+    re = eps * rho * w * d / mu
+    f = (10 * phi / eps**2 + eps**2 * (1 + 1.5 * math.sqrt(phi))
+         + 0.413 * re / (24 * eps**2) * (1 / eps + 3 * phi * eps + 8.4 * re**-0.343)
+         / (1 + 10 ** (3 * phi) * re ** (-0.5 * (1 + 4 * phi))))
+    return 3 * math.pi * mu * d * eps * f
+
+
+DRAG_LAWS = {"GidaspowErgunWenYu": c_gidaspow, "DiFelice": c_difelice, "Beetstra": c_beetstra}

@@ -1,0 +1,109 @@
+"""vibroBed tests: bubble detection, tracking and lattice spacings on synthetic beds.
+
+License: GPL-3.0-or-later
+"""
+
+import numpy as np
+import pytest
+
+from synthetic import Lattice, bed_frame, lattice_frames
+from vibrobed.bubbles import (
+    BubbleStatistics,
+    DetectionSettings,
+    TrackingSettings,
+    detect_bubbles,
+    row_spacings,
+    table1_row,
+)
+from vibrobed.frames import Frame, PixelGrid
+
+GRID = PixelGrid(0.0, 0.2, 0.0, 0.35, 1e-3)
+
+
+@pytest.mark.parametrize("diameter", [0.006, 0.011, 0.0173, 0.025, 0.04])
+def test_circle_diameter_within_one_pixel(diameter):
+    centres = np.array([[0.05, 0.08], [0.13, 0.15], [0.071, 0.2033]])
+    found = detect_bubbles(bed_frame(GRID, centres, diameter, 0.0), DetectionSettings())
+    assert len(found) == 3
+    assert np.all(np.abs(found.diameter - diameter) <= GRID.pixel_size)
+    order = np.argsort(found.y)
+    assert np.allclose(found.x[order], centres[:, 0], atol=0.5 * GRID.pixel_size)
+    assert np.allclose(found.y[order], centres[:, 1], atol=0.5 * GRID.pixel_size)
+
+
+def test_distributor_free_surface_and_tiny_regions_are_dropped():
+    centres = np.array([
+        [0.05, 0.005],   # touches the distributor (bottom edge)
+        [0.10, 0.245],   # erupting through the free surface at 0.25 m
+        [0.15, 0.10],    # tiny: 2 mm across
+        [0.10, 0.12],    # a proper bubble
+    ])
+    frame = bed_frame(GRID, centres, np.array([0.02, 0.02, 0.002, 0.02]), 0.0)
+    found = detect_bubbles(frame, DetectionSettings(min_diameter_pixels=3))
+    assert len(found) == 1
+    assert found.x[0] == pytest.approx(0.10, abs=1e-3) and found.y[0] == pytest.approx(0.12, abs=1e-3)
+    assert found.free_surface_height == pytest.approx(0.25, abs=1e-3)
+    kept_all = detect_bubbles(frame, DetectionSettings(min_diameter_pixels=1, drop_touching_distributor=False))
+    assert len(kept_all) == 3  # tiny one and the distributor region come back; the eruption stays dropped
+
+
+def test_threshold_sensitivity_on_a_bubble_with_a_dense_rim():
+    # Gas fraction 1 inside r < 8 mm, 0.75 in a rim up to 10 mm: threshold decides the size.
+    x, y = GRID.pixel_centres()
+    radius = np.hypot(x - 0.1, y - 0.1)
+    data = np.where(y < 0.25, 0.6, 0.0)
+    data = np.where(radius < 0.010, 0.25, data)
+    data = np.where(radius < 0.008, 0.0, data).astype(np.float32)
+    frame = Frame(data, 0.0, GRID)
+    d70 = detect_bubbles(frame, DetectionSettings(gas_threshold=0.7)).diameter[0]
+    d80 = detect_bubbles(frame, DetectionSettings(gas_threshold=0.8)).diameter[0]
+    assert d70 == pytest.approx(0.020, abs=1e-3) and d80 == pytest.approx(0.016, abs=1e-3)
+
+
+def test_rise_velocity_within_two_percent():
+    lattice = Lattice(rise_speed=0.27, diameter=0.018)
+    stats = BubbleStatistics(DetectionSettings(), TrackingSettings(), GRID.pixel_size)
+    for frame in lattice_frames(lattice, GRID, frames_per_period=20, periods=5):
+        stats.push(frame)
+    summary = stats.summary()
+    assert summary["tracks"] >= 10
+    assert summary["u_b"]["mean"] == pytest.approx(0.27, rel=0.02)
+    assert summary["u_b"]["sd"] < 0.02 * 0.27
+
+
+def test_lattice_spacings_recovered():
+    lattice = Lattice(lambda_h=0.045, rise_speed=0.31, diameter=0.02)
+    stats = BubbleStatistics(DetectionSettings(), TrackingSettings(), GRID.pixel_size, spin_up=1.0)
+    for frame in lattice_frames(lattice, GRID, frames_per_period=10, periods=10):
+        stats.push(frame)
+    summary = stats.summary()
+    assert summary["lambda_H"]["mean"] == pytest.approx(0.045, abs=GRID.pixel_size)
+    assert summary["lambda_V"]["mean"] == pytest.approx(lattice.lambda_v, abs=GRID.pixel_size)
+    assert summary["D_b"]["mean"] == pytest.approx(0.02, abs=GRID.pixel_size)
+    row = table1_row(summary)
+    assert row["h_1c"] == pytest.approx(lattice.lambda_v - 0.02, abs=2 * GRID.pixel_size)
+    assert row["u_b_star"] == pytest.approx(0.71 * np.sqrt(9.81 * summary["D_b"]["mean"]))
+    # Histogram counts every detected bubble once.
+    assert sum(summary["histogram"]["counts"]) == summary["D_b"]["count"]
+
+
+def test_rows_of_one_frame():
+    centres = np.array([[0.03, 0.05], [0.08, 0.051], [0.13, 0.049], [0.055, 0.11], [0.105, 0.111]])
+    found = detect_bubbles(bed_frame(GRID, centres, 0.015, 0.0), DetectionSettings())
+    spacings = row_spacings(found)
+    assert sorted(spacings.bubbles_per_row.tolist()) == [2, 3]
+    assert np.allclose(spacings.horizontal, 0.05, atol=1e-3)
+    assert spacings.vertical == pytest.approx([0.0607], abs=1e-3)
+
+
+def test_tracker_refuses_downward_moves_and_size_jumps():
+    stats = BubbleStatistics(DetectionSettings(), TrackingSettings(min_track_points=3), GRID.pixel_size)
+    # A bubble that moves down every frame never forms a track of 3 points.
+    for k in range(6):
+        stats.push(bed_frame(GRID, np.array([[0.1, 0.2 - 0.004 * k]]), 0.02, 0.01 * k))
+    assert stats.summary()["tracks"] == 0
+    stats = BubbleStatistics(DetectionSettings(), TrackingSettings(min_track_points=3), GRID.pixel_size)
+    # Rising but doubling in size each frame: refused too.
+    for k in range(6):
+        stats.push(bed_frame(GRID, np.array([[0.1, 0.05 + 0.003 * k]]), 0.006 * 1.6**k, 0.01 * k))
+    assert stats.summary()["tracks"] == 0

@@ -1,0 +1,187 @@
+"""vibroBed tests: the `vibrobed` command end to end on synthetic cases, and its error messages.
+
+License: GPL-3.0-or-later
+"""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from synthetic import Lattice, bed_frame
+from vtk_cases import slab_mesh, write_frame_motion, write_vtkwrite_series
+from vibrobed.cli import main
+from vibrobed.frames import PixelGrid
+
+CELL = 0.0025
+LATTICE = Lattice()
+
+
+def _write_lattice_case(case: Path, periods: float = 8, per_period: int = 10, frequency: float | None = 5.0) -> Path:
+    """A case folder with vtkWrite-like output of the synthetic triangular lattice."""
+    mesh = slab_mesh(0.2, 0.35, CELL)
+    grid = PixelGrid(0.0, 0.2, 0.0, 0.35, CELL)  # pixel centres = cell centres
+    out = case / "postProcessing" / "frames"
+    out.mkdir(parents=True)
+    entries = []
+    for k in range(int(periods * per_period) + 1):
+        t = k * LATTICE.period / per_period
+        frame = bed_frame(grid, LATTICE.centres(t, 0.2), LATTICE.diameter, t)
+        block = mesh.copy()
+        block.cell_data["alpha.particles"] = frame.data.ravel()  # x runs fastest in both
+        name = f"{case.name}_{k}.vtm"
+        pv.MultiBlock({"internal": block}).save(out / name)
+        entries.append({"name": name, "time": round(t, 10)})
+    (out / f"{case.name}.vtm.series").write_text(json.dumps({"file-series-version": "1.0", "files": entries}))
+    if frequency:
+        write_frame_motion(case, frequency)
+    return case
+
+
+@pytest.fixture(scope="module")
+def lattice_case(tmp_path_factory):
+    return _write_lattice_case(tmp_path_factory.mktemp("cases") / "lattice")
+
+
+def test_analyse_case_finds_frames_and_frequency(lattice_case, tmp_path, capsys):
+    output = tmp_path / "analysis"
+    code = main(["analyse", str(lattice_case), "--output", str(output), "--pixel-size", str(CELL),
+                 "--spin-up", "1.0", "--quiet"])
+    assert code == 0, capsys.readouterr().err
+    summary = json.loads((output / "summary.json").read_text())
+    assert summary["parameters"]["frequency"] == 5.0  # read from constant/frameMotionProperties
+    r = summary["correlation"]["r"]
+    assert r["2T"]["mean"] > 0.999 and r["1T"]["mean"] < r["2T"]["mean"] - 0.15
+    bubbles = summary["bubbles"]
+    assert bubbles["D_b"]["mean"] == pytest.approx(0.02, abs=CELL)
+    assert bubbles["lambda_H"]["mean"] == pytest.approx(0.05, abs=CELL)
+    assert bubbles["lambda_V"]["mean"] == pytest.approx(0.06, abs=CELL)
+    assert bubbles["u_b"]["mean"] == pytest.approx(0.3, rel=0.02)
+    assert [s["gas_threshold"] for s in summary["sensitivity"]] == [0.7, 0.8, 0.85]
+    for name in ("correlation.csv", "correlation.png", "bubbles.json", "table1.csv", "snapshots.png",
+                 "bubble_sizes.png", "bubble_sizes.csv"):
+        assert (output / name).stat().st_size > 0, name
+    rows = (output / "correlation.csv").read_text().splitlines()
+    assert rows[0] == "t,r_2T,r_1T" and len(rows) == 1 + 71  # pairs at lag T: 81 frames - 10
+    # A second run may not overwrite the first one's results ...
+    code = main(["analyse", str(lattice_case), "--output", str(output), "--quiet"])
+    assert code == 1 and "already holds results" in capsys.readouterr().err
+    # ... unless asked to.
+    assert main(["analyse", str(lattice_case), "--output", str(output), "--quiet", "--overwrite",
+                 "--pixel-size", "0.005"]) == 0
+
+
+def test_correlate_bubbles_plot_and_report(lattice_case, tmp_path, capsys):
+    for frequency in (5.0, 4.0):
+        code = main(["correlate", str(lattice_case), "--frequency", str(frequency), "--pixel-size", "0.005",
+                     "--output", str(tmp_path / f"f{frequency:g}"), "--quiet", "--spin-up", "1",
+                     "--time-tolerance", "1e-6", "--interpolate"])
+        assert code == 0, capsys.readouterr().err
+    r5 = json.loads((tmp_path / "f5" / "summary.json").read_text())["correlation"]["r"]["2T"]["mean"]
+    r4 = json.loads((tmp_path / "f4" / "summary.json").read_text())["correlation"]["r"]["2T"]["mean"]
+    assert r5 > 0.999 and r4 < r5 - 0.1  # the wrong period breaks the repetition
+    assert main(["plot", "sweep", str(tmp_path / "f5"), str(tmp_path / "f4"), "--parameter", "frequency",
+                 "--output", str(tmp_path / "sweep.png")]) == 0
+    points = json.loads((tmp_path / "sweep.json").read_text())["points"]
+    assert sorted(p["parameter"] for p in points) == [4.0, 5.0]
+    assert (tmp_path / "sweep.png").stat().st_size > 0 and (tmp_path / "sweep.csv").exists()
+    assert main(["plot", "rt", str(tmp_path / "f5"), "--output", str(tmp_path / "rt.png")]) == 0
+    code = main(["bubbles", str(lattice_case), "--pixel-size", "0.0025", "--output", str(tmp_path / "b"),
+                 "--quiet", "--frequency", "5", "--spin-up", "1"])
+    assert code == 0
+    assert main(["plot", "histogram", str(tmp_path / "b"), "--output", str(tmp_path / "h.png")]) == 0
+    assert main(["report", str(tmp_path / "f5"), str(tmp_path / "b"), "--output", str(tmp_path / "r.md")]) == 0
+    report = (tmp_path / "r.md").read_text()
+    assert "| f5 |" in report and "| b |" in report and "snapshots.png" in report
+    assert main(["report", str(tmp_path / "f5"), "--output", str(tmp_path / "r.md")]) == 1
+    assert "exists" in capsys.readouterr().err
+
+
+def test_theory_command_prints_table_and_json(capsys):
+    assert main(["theory", "--Db", "0.02", "--eps", "0.63", "--h1c", "0.041", "--json", "-"]) == 0
+    out = capsys.readouterr().out
+    content = json.loads(out[out.index("{"):])
+    assert content["u_b_star"] == pytest.approx(0.71 * np.sqrt(9.81 * 0.02))
+    assert content["f_rc_star"] == pytest.approx(5.167, abs=1e-3) and "h_1c_star" in out
+    assert main(["theory", "--table1"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[2].split()[-6:] == ["0.29", "0.29", "5.05", "5.05", "35", "35"]
+
+
+def test_frictional_curves_plot(tmp_path, capsys):
+    alpha = np.linspace(0.45, 0.62, 50)
+    for model, scale in (("GuoBoyce", 1.0), ("SrivastavaSundaresan", 0.1)):
+        pf = np.where(alpha > 0.5, scale * 0.05 * (alpha - 0.5) ** 2 / (0.63 - alpha) ** 5, 0.0)
+        lines = [f"# model: {model}", "# gammaDot: 1", "alpha,Pc,Pf,PfPrime,nuf,muf"]
+        lines += [f"{a},{p},{p},{p},{1e-3},{2.5}" for a, p in zip(alpha, pf)]
+        (tmp_path / f"{model}.csv").write_text("\n".join(lines) + "\n")
+    assert main(["plot", "frictional", str(tmp_path / "GuoBoyce.csv"), str(tmp_path / "SrivastavaSundaresan.csv"),
+                 "--output", str(tmp_path / "fig6g.png")]) == 0
+    described = json.loads((tmp_path / "fig6g.json").read_text())["curves"]
+    assert [c["metadata"]["model"] for c in described] == ["GuoBoyce", "SrivastavaSundaresan"]
+    assert described[0]["Pf_max"] > described[1]["Pf_max"]
+    (tmp_path / "bad.csv").write_text("# model: x\nalpha,Pf\n0.5,1\n")
+    assert main(["plot", "frictional", str(tmp_path / "bad.csv"), "--output", str(tmp_path / "bad.png")]) == 1
+    assert "header lacks column(s) Pc" in capsys.readouterr().err
+
+
+@pytest.fixture
+def small_case(tmp_path):
+    case = tmp_path / "small"
+    write_vtkwrite_series(case, [0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    return case
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--window", "1.0", "1.1", "1.0", "1.1", "--pixel-size", "0.01"], "empty window"),
+        (["--window", "0", "0.2", "0", "0.2", "--pixel-size", "0.003"], "inconsistent pixel spacing"),
+        (["--window", "0.1", "0.1", "0", "0.2"], "empty window"),
+        (["--field", "alpha.air"], "unknown field name 'alpha.air'"),
+        (["--frequency", "4.1"], "needs a frame at"),
+        (["--frequency", "-5"], "--frequency must be positive"),
+        (["--threshold", "1.5"], "threshold must lie in (0, 1)"),
+    ],
+)
+def test_bad_input_gives_one_line_message_and_exit_code_1(small_case, tmp_path, capsys, extra, message):
+    args = ["analyse", str(small_case), "--output", str(tmp_path / "out"), "--quiet", "--pixel-size", "0.01"]
+    if "--frequency" not in extra:
+        args += ["--frequency", "5"]
+    code = main(args + extra)
+    err = capsys.readouterr().err
+    assert code == 1
+    assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_missing_frames_corrupt_file_and_missing_frequency(small_case, tmp_path, capsys):
+    out = str(tmp_path / "o")
+    assert main(["correlate", str(tmp_path / "nowhere"), "--frequency", "5", "-o", out]) == 1
+    assert "missing frames" in capsys.readouterr().err
+    assert main(["correlate", str(small_case), "-o", out, "--quiet"]) == 1
+    assert "no --frequency given" in capsys.readouterr().err
+    vtu = next((small_case / "postProcessing").rglob("*.vtu"))
+    vtu.write_bytes(b"\x00garbage" * 10)
+    assert main(["correlate", str(small_case), "--frequency", "5", "-o", out, "--quiet", "--overwrite"]) == 1
+    assert "corrupt VTK file" in capsys.readouterr().err
+    shutil.rmtree(small_case / "postProcessing")
+    assert main(["correlate", str(small_case), "--frequency", "5", "-o", out, "--overwrite"]) == 1
+    assert "missing frames" in capsys.readouterr().err
+
+
+def test_console_script_help_and_usage_errors(tmp_path):
+    exe = Path(sys.executable).parent / "vibrobed"
+    for command in ("analyse", "correlate", "bubbles", "theory", "plot", "report"):
+        result = subprocess.run([str(exe), command, "--help"], capture_output=True, text=True)
+        assert result.returncode == 0 and "usage: vibrobed " + command in result.stdout
+    result = subprocess.run([str(exe), "analyse", str(tmp_path)], capture_output=True, text=True)
+    assert result.returncode == 2 and "--output" in result.stderr
+    result = subprocess.run([str(exe), "analyse", str(tmp_path / "x"), "-o", str(tmp_path / "o")],
+                            capture_output=True, text=True)
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert result.stderr.startswith("vibrobed analyse: error: missing frames")
