@@ -111,12 +111,12 @@ def dump_toml(values: dict[str, dict[str, Any]]) -> str:
             continue
         lines.append(f"[{sname}]")
         width = max(len(k) for k in sec.keys)
-        for k, key in sec.keys.items():
-            val = values[sname][k]
-            if val is None:
-                continue
+        items = [(k, key, _toml(values[sname][k])) for k, key in sec.keys.items()
+                 if values[sname][k] is not None]
+        vwidth = min(24, max(len(t) for _, _, t in items))
+        for k, key, text in items:
             unit = f" [{key.unit}]" if key.unit and key.unit != "-" else ""
-            lines.append(f"{k:<{width}} = {_toml(val)}  # {key.doc}{unit}")
+            lines.append(f"{k:<{width}} = {text:<{vwidth}}  # {key.doc}{unit}")
         lines.append("")
     return "\n".join(lines)
 

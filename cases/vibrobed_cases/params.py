@@ -311,9 +311,10 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
         "gas_temperature": physics.gas_temperature(gas["p_ref"], gas["rho_g"], gas["molar_mass"]),
         "solids_mass": p["rho_p"] * p["alpha_init"] * bed["width"] * bed["h0"] * bed["thickness"],
         "inlet_oscillation": None,
-        "variant": _variant(vib["amplitude"] > 0, osc is not None),
+        "variant": _variant(vib["amplitude"] > 0, osc is not None and osc["amplitude"] > 0),
     }
-    if osc is not None:
+    # an oscillation of zero amplitude is a steady inlet at the mean (no sine entries)
+    if osc is not None and osc["amplitude"] > 0:
         freq = osc["frequency"] if osc["frequency"] is not None else vib["frequency"]
         res["inlet_oscillation"] = {
             "mean_U_Umf": u_mean_ratio, "amplitude_U_Umf": osc["amplitude"],

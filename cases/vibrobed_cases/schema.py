@@ -119,8 +119,10 @@ SCHEMA: dict[str, Section] = {
                                  doc="optional gas-flow oscillation at the inlet, "
                                      "U/Umf = mean + amplitude sin(2 pi frequency t + phase)",
                                  keys={
-        "mean": Key(NUM, None, "mean U/Umf (default: flow.U_Umf)", "-", gt=0),
-        "amplitude": Key(NUM, 1.25, "amplitude in U/Umf", "-", min=0),
+        "mean": Key(NUM, None, "mean U/Umf (replaces flow.U_Umf; default: flow.U_Umf)", "-",
+                    gt=0),
+        "amplitude": Key(NUM, 1.25, "amplitude in U/Umf (0 = steady inlet at the mean)", "-",
+                         min=0),
         "frequency": Key(NUM, None, "oscillation frequency (default: vibration.frequency)", "Hz",
                          gt=0),
         "phase": Key(NUM, 0.0, "phase", "rad"),

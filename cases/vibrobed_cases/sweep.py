@@ -55,11 +55,17 @@ class Sweep:
     cases: list[SweepCase] = field(default_factory=list)
 
 
-def _label(key: str, value: Any) -> str:
-    leaf = key.split(".")[-1]
+def _labels(keys: list[str]) -> dict[str, str]:
+    """Short case-name labels: the key's last part, the full key where two collide."""
+    leaves = [k.split(".")[-1] for k in keys]
+    return {k: (leaf if leaves.count(leaf) == 1 else k.replace(".", "-"))
+            for k, leaf in zip(keys, leaves)}
+
+
+def _label(label: str, value: Any) -> str:
     text = generator._num(value, 6) if isinstance(value, (int, float)) and not isinstance(
         value, bool) else str(value)
-    return f"{leaf}{text}".replace("/", "_").replace(" ", "")
+    return f"{label}-{text}".replace("/", "_").replace(" ", "")
 
 
 def load_sweep(path: str | Path, overrides: list[str] | None = None) -> Sweep:
@@ -95,11 +101,12 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None) -> Sweep:
     base_raw = read_toml(base)
     fixed = [f"{k}={_tomlvalue(v)}" for k, v in raw.get("set", {}).items()] + list(overrides or [])
     keys = list(vary)
+    labels = _labels(keys)
     combos = (zip(*vary.values()) if combine == "zip" else itertools.product(*vary.values()))
     problems = []
     for combo in combos:
         point = dict(zip(keys, combo))
-        name = "_".join(_label(k, v) for k, v in point.items())
+        name = "_".join(_label(labels[k], v) for k, v in point.items())
         sets = fixed + [f"{k}={_tomlvalue(v)}" for k, v in point.items()]
         try:
             params = from_raw(base_raw, sets, f"{base} ({name})")
@@ -161,7 +168,7 @@ def run_sweep(sweep: Sweep, dry_run: bool = False,
         with lock:
             say(f"[start] {case.name} ({ranks} rank{'s' if ranks > 1 else ''})")
         t0 = time.monotonic()
-        log = case.path / "log.sweep"
+        log = case.path / "sweep.log"
         cmd = f"{'./Allclean > /dev/null 2>&1; ' if (case.path / 'Allclean').exists() else ''}" \
               f"{sweep.command}"
         if sweep.nice:
@@ -201,7 +208,7 @@ def _shquote(s: str) -> str:
 def _failed_logs(path: Path) -> bool:
     """A RunFunctions log with a FOAM FATAL in it marks a failed run."""
     for log in path.glob("log.*"):
-        if log.name == "log.sweep":
+        if log.name == "sweep.log":
             continue
         try:
             if "FOAM FATAL" in log.read_text(errors="replace"):

@@ -37,6 +37,7 @@ class AnalysisSettings:
     correlate: bool = True
     bubbles: bool = True
     progress: bool = True
+    extra_parameters: dict = field(default_factory=dict)  # recorded in summary.json (sweeps)
     start_time: float = float("-inf")
     end_time: float = float("inf")
 
@@ -105,7 +106,8 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         "source": source.description,
         "grid": source.grid.as_dict(),
         "frames": frames_read,
-        "parameters": {"frequency": settings.frequency, "spin_up": settings.spin_up, "eps_s": settings.eps_s},
+        "parameters": {**settings.extra_parameters, "frequency": settings.frequency, "spin_up": settings.spin_up,
+                       "eps_s": settings.eps_s},
         "figures": [],
     }
     if correlator is not None:

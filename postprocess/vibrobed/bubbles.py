@@ -82,29 +82,28 @@ def detect_bubbles(frame: Frame, settings: DetectionSettings, keep_labels: bool 
 
     mask = gas_mask(frame, settings).astype(np.uint8)
     count, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8, ltype=cv2.CV_32S)
-    ny = frame.grid.ny
-    left, bottom, width, height, area = (stats[:, i] for i in range(5))
-    keep = np.ones(count, dtype=bool)
-    keep[0] = False  # label 0 is the background (particles)
-    touches_top = bottom + height >= ny
+    ny, nx = labels.shape
+    bottom, height, area = stats[:, cv2.CC_STAT_TOP], stats[:, cv2.CC_STAT_HEIGHT], stats[:, cv2.CC_STAT_AREA]
+    touches_top = bottom + height >= ny  # our row ny-1 is the top of the window
+    touches_top[0] = False  # label 0 is the particles
     free_surface = None
-    if touches_top[1:].any():
+    if touches_top.any():
         # The freeboard is the gas connected to the top of the window; its lower
-        # edge, column by column, is the free surface of this frame.
-        freeboard = np.isin(labels, np.flatnonzero(touches_top[1:]) + 1)
-        has_freeboard = freeboard.any(axis=0)
-        lowest_row = np.argmax(freeboard, axis=0)
-        if has_freeboard.any():
-            free_surface = float(np.median(frame.grid.to_y(lowest_row[has_freeboard]) - 0.5 * frame.grid.pixel_size))
+        # edge, column by column, is the free surface of this frame.  Only the
+        # rows the freeboard spans are looked at.
+        first_row = int(bottom[touches_top].min())
+        in_freeboard = touches_top[labels[first_row:]]
+        has_freeboard = in_freeboard.any(axis=0)
+        lowest_row = first_row + np.argmax(in_freeboard, axis=0)
+        free_surface = float(np.median(frame.grid.to_y(lowest_row[has_freeboard])) - 0.5 * frame.grid.pixel_size)
+    keep = area >= np.pi / 4.0 * settings.min_diameter_pixels**2
+    keep[0] = False
     if settings.drop_touching_free_surface:
         keep &= ~touches_top
     if settings.drop_touching_distributor:
         keep &= bottom > 0
-    min_area = np.pi / 4.0 * settings.min_diameter_pixels**2
-    keep &= area >= min_area
     kept = np.flatnonzero(keep)
-    pixel_area = frame.grid.pixel_area
-    areas = area[kept] * pixel_area
+    areas = area[kept] * frame.grid.pixel_area
     kept_labels = None
     if keep_labels:
         relabel = np.zeros(count, dtype=np.int32)

@@ -25,7 +25,7 @@ from . import __version__, plots, theory
 from .analysis import AnalysisSettings, run_analysis
 from .bubbles import DEFAULT_THRESHOLDS, DetectionSettings, check_threshold
 from .errors import VibrobedError
-from .foamdict import frame_motion_frequency
+from .foamdict import frame_motion_frequency, frame_motion_start
 from .report import load_summary, markdown_report, prepare_output_dir, refuse_existing_file, write_csv, write_json
 from .sources import KINDS, SourceOptions, open_source
 
@@ -68,6 +68,9 @@ def _add_output_arguments(parser: argparse.ArgumentParser, required: bool = True
     group.add_argument("--overwrite", action="store_true", help="allow writing into a folder that holds results")
     group.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
     group.add_argument("--name", default="", help="run name used in titles and reports (default: folder name)")
+    group.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                       help="record a run parameter in summary.json (e.g. amplitude=4.5e-3) for 'plot sweep'; "
+                            "repeatable")
 
 
 def _add_correlation_arguments(parser: argparse.ArgumentParser, frequency_required: bool) -> None:
@@ -75,7 +78,8 @@ def _add_correlation_arguments(parser: argparse.ArgumentParser, frequency_requir
     group.add_argument("--frequency", type=float, required=frequency_required,
                        help="vibration frequency f [Hz]; lags are multiples of T = 1/f")
     group.add_argument("--spin-up", type=float, default=None,
-                       help="ignore pairs whose earlier frame is before this time [s] (default 5 periods)")
+                       help="ignore pairs whose earlier frame is before this time [s] (default 5 periods "
+                            "after the case's motion reached full amplitude)")
     group.add_argument("--lags", type=float, nargs="+", default=[2.0, 1.0], metavar="N",
                        help="lags in periods (default 2 1)")
     group.add_argument("--interpolate", action="store_true",
@@ -131,22 +135,49 @@ def _settings(args: argparse.Namespace, correlate: bool, bubbles: bool, frequenc
 
 
 def _run(args: argparse.Namespace, correlate: bool, bubbles: bool) -> int:
+    if not Path(args.source).exists():
+        raise VibrobedError(f"missing frames: {args.source} does not exist")
     frequency = getattr(args, "frequency", None)
-    if correlate and frequency is None and Path(args.source).is_dir():
-        frequency = frame_motion_frequency(args.source)
-        if frequency is None:
-            raise VibrobedError(
-                f"no --frequency given and {args.source}/constant/frameMotionProperties has no sinusoidal frequency"
-            )
+    motion_start = 0.0
+    is_case = Path(args.source).is_dir() and (Path(args.source) / "constant").is_dir()
+    if is_case:
+        # The case's own dictionary: the frequency if not given, and when the
+        # motion reached full amplitude (startTime + rampPeriods/f) for the spin-up.
+        case_frequency = frame_motion_frequency(args.source)
+        frequency = frequency if frequency is not None else case_frequency
+        if case_frequency is not None and frequency == case_frequency:
+            motion_start = frame_motion_start(args.source)
+    if correlate and frequency is None:
+        where = f"{args.source}/constant/frameMotionProperties has no sinusoidal frequency" if is_case else \
+            "the source is not a case folder"
+        raise VibrobedError(f"no --frequency given and {where}")
     if frequency is not None and not frequency > 0:
         raise VibrobedError(f"--frequency must be positive, got {frequency}")
+    extra_parameters = _parse_parameters(args.param)
     source = open_source(args.source, _source_options(args))
     output = prepare_output_dir(args.output, args.overwrite)
     name = args.name or Path(args.source).resolve().name
-    summary = run_analysis(source, _settings(args, correlate, bubbles, frequency), output, name)
+    settings = _settings(args, correlate, bubbles, frequency)
+    if frequency and getattr(args, "spin_up", None) is None:
+        settings.spin_up = motion_start + 5.0 / frequency
+    settings.extra_parameters = extra_parameters
+    summary = run_analysis(source, settings, output, name)
     _print_summary(summary)
     print(f"results in {output}")
     return 0
+
+
+def _parse_parameters(items: list[str]) -> dict[str, float | str]:
+    parameters: dict[str, float | str] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise VibrobedError(f"--param expects NAME=VALUE, got '{item}'")
+        try:
+            parameters[key.strip()] = float(value)
+        except ValueError:
+            parameters[key.strip()] = value.strip()
+    return parameters
 
 
 def _fmt(stat: dict | None, scale: float = 1.0, unit: str = "", digits: int = 3) -> str:

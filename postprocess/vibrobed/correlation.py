@@ -77,10 +77,21 @@ class _Buffered:
     raw: np.ndarray | None  # kept only for interpolation
 
 
-def _normalise(values: np.ndarray) -> np.ndarray | None:
-    centred = values - values.mean(dtype=np.float64)
+def _normalise(values: np.ndarray, ones: np.ndarray) -> np.ndarray | None:
+    """Zero mean, unit norm, float32 (a float64 scalar would promote the whole array).
+
+    The mean is a BLAS dot product with ones, several times faster than a
+    reduction; its float32 rounding (~1e-5 relative) changes r by far less.
+    """
+    mean = float(np.dot(values, ones)) / values.size
+    centred = values - np.float32(mean)
     norm = float(np.sqrt(np.dot(centred, centred)))
-    return centred / np.float32(norm) if norm > 0 else None
+    # A uniform frame leaves only float32 rounding (~1e-7 |mean|) after centring:
+    # its correlation is undefined, not whatever the rounding noise gives.
+    if norm <= 1e-5 * abs(mean) * np.sqrt(values.size) or norm == 0.0:
+        return None
+    centred *= np.float32(1.0 / norm)
+    return centred
 
 
 class PeriodicCorrelator:
@@ -112,6 +123,7 @@ class PeriodicCorrelator:
         self._grid: PixelGrid | None = None
         self._mask: np.ndarray | None = None
         self._mask_is_full = True
+        self._ones: np.ndarray | None = None
         self._first_time: float | None = None
         self._min_interval = np.inf
         self.frames_seen = 0
@@ -150,7 +162,9 @@ class PeriodicCorrelator:
                 f"inconsistent frames: the set of pixels with data changed at t={time:g} s "
                 "(did the mesh or the window change?)"
             )
-        return _Buffered(time, _normalise(values), data if keep_raw else None)
+        if self._ones is None or self._ones.size != values.size:
+            self._ones = np.ones(values.size, dtype=np.float32)
+        return _Buffered(time, _normalise(values, self._ones), data if keep_raw else None)
 
     def _partner(self, target: float, tolerance: float, now: float, lag: float) -> tuple[_Buffered | None, bool]:
         if self._first_time is None or target < self._first_time - tolerance:

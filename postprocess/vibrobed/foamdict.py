@@ -58,6 +58,23 @@ def read_foam_dictionary(path: Path) -> FoamDict:
         raise VibrobedError(f"cannot read {path}: {error.strerror}") from None
 
 
+def frame_motion_start(case_dir: Path) -> float:
+    """Time [s] at which the sinusoidal motion reaches full amplitude: startTime + rampPeriods / f.
+
+    0 when the case has no sinusoidal motion or the entries are absent.
+    """
+    frequency = frame_motion_frequency(case_dir)
+    if frequency is None:
+        return 0.0
+    coeffs = read_foam_dictionary(Path(case_dir) / "constant" / "frameMotionProperties")["sinusoidalCoeffs"]
+    try:
+        start = float(str(coeffs.get("startTime", "0")).split()[-1])
+        ramp = float(str(coeffs.get("rampPeriods", "0")).split()[-1])
+    except ValueError:
+        raise VibrobedError("frameMotionProperties: startTime/rampPeriods are not numbers") from None
+    return start + ramp / frequency
+
+
 def frame_motion_frequency(case_dir: Path) -> float | None:
     """Vibration frequency [Hz] from constant/frameMotionProperties, None if not periodic.
 

@@ -157,14 +157,15 @@ def _read_vtk(path: Path):
 
     import pyvista as pv
 
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, pv.VtkErrorCatcher(send_to_logging=False) as catcher:
         warnings.simplefilter("always")
         try:
             dataset = pv.read(str(path))
         except Exception as error:  # VTK raises many types for broken files
             raise VibrobedError(f"corrupt VTK file {path}: {error}".splitlines()[0]) from None
-    # pyvista reports VTK reader errors as warnings: a half-read file is corrupt too.
-    reader_errors = [w for w in caught if "error" in str(w.message).lower()]
+    # VTK readers report errors (also of a multiblock's child files) without
+    # raising: a half-read file is corrupt too, never silently partial.
+    reader_errors = [w for w in caught if "error" in str(w.message).lower()] + list(catcher.events)
     if reader_errors:
         raise VibrobedError(f"corrupt VTK file {path}: the VTK reader reported an error")
     if dataset is None:

@@ -147,3 +147,24 @@ def test_four_variants_of_fig4b():
     assert math.isclose(g["inlet_oscillation"]["U_amplitude"], 1.25 * g["Umf"])
     assert g["inlet_oscillation"]["frequency"] == 5.0
     assert load(EXAMPLE, osc).resolved["variant"] == "vibration + gas oscillation"
+
+
+def test_zero_oscillation_amplitude_is_a_steady_inlet_at_the_mean():
+    r = load(EXAMPLE, ["inlet_oscillation.mean=1.92", "inlet_oscillation.amplitude=0"]).resolved
+    assert r["inlet_oscillation"] is None and r["variant"] == "vibration"
+    assert math.isclose(r["U"], 1.92 * r["Umf"])
+
+
+def test_reference_page_matches_the_schema():
+    from vibrobed_cases.schema import markdown_reference
+    page = (EXAMPLE.parents[2] / "docs" / "cases" / "parameters.md").read_text()
+    assert markdown_reference().strip() in page, "regenerate docs/cases/parameters.md " \
+        "(vibrobed-case schema)"
+
+
+def test_example_file_is_the_default_operating_point():
+    from vibrobed_cases.schema import defaults
+    p = load(EXAMPLE)
+    d = defaults()
+    for section in ("particles", "gas", "bed", "flow", "vibration", "mesh", "run"):
+        assert p.values[section] == d[section], section

@@ -66,19 +66,19 @@ def test_sweep_runs_resumes_and_tabulates(tmp_path, sweep_file):
     sw = load_sweep(sweep_file)
     assert len(sw.cases) == 6
     names = [c.name for c in sw.cases]
-    assert names[0] == "frequency4_U_Umf1.2" and len(set(names)) == 6
+    assert names[0] == "frequency-4_U_Umf-1.2" and len(set(names)) == 6
     # one case fails ("interrupted") the first time
-    (tmp_path / "fail-frequency5_U_Umf1.4").write_text("")
+    (tmp_path / "fail-frequency-5_U_Umf-1.4").write_text("")
     lines: list[str] = []
     run_sweep(sw, say=lines.append)
     assert sorted(runs(tmp_path)) == sorted(names)
-    assert not (tmp_path / "cases" / "frequency5_U_Umf1.4" / MARKER).exists()
+    assert not (tmp_path / "cases" / "frequency-5_U_Umf-1.4" / MARKER).exists()
     assert any("failed" in line for line in lines) and "6 to run" in lines[0]
     # the second call reruns the failed case only
     (tmp_path / "runs.log").unlink()
     lines.clear()
     run_sweep(load_sweep(sweep_file), say=lines.append)
-    assert runs(tmp_path) == ["frequency5_U_Umf1.4"]
+    assert runs(tmp_path) == ["frequency-5_U_Umf-1.4"]
     assert "5 finished earlier" in lines[0]
     # a third call runs nothing
     (tmp_path / "runs.log").unlink()
@@ -112,7 +112,7 @@ def test_zip_combination_and_dry_run(tmp_path, sweep_file):
     sweep_file.write_text(text)
     assert main(["sweep", str(sweep_file), "--dry-run"]) == 0
     made = sorted(p.name for p in (tmp_path / "cases").iterdir())
-    assert made == ["frequency4_U_Umf1.2", "frequency5_U_Umf1.4", "frequency6_U_Umf1.6"]
+    assert made == ["frequency-4_U_Umf-1.2", "frequency-5_U_Umf-1.4", "frequency-6_U_Umf-1.6"]
     assert runs(tmp_path) == []
     assert all((tmp_path / "cases" / m / "Allrun").exists() for m in made)
 
@@ -126,4 +126,4 @@ def test_bad_sweep_files(tmp_path, sweep_file):
     bad.write_text(f'base = "{EXAMPLE}"\n[vary]\n"vibration.amplitude" = [0.001, -0.002]\n')
     with pytest.raises(ParamError) as info:
         load_sweep(bad)
-    assert any("vibration.amplitude" in p and "amplitude-0.002" in p for p in info.value.problems)
+    assert any("vibration.amplitude" in p and "amplitude--0.002" in p for p in info.value.problems)

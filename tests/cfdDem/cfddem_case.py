@@ -44,12 +44,16 @@ class CfdDemCase:
     lattice_spacing: float = 1.05e-3       # simple-cubic bed; 0: no lattice
     bed_height: float = 8.4e-3             # lattice fills [floor, floor + bed_height]
     single: tuple[float, float, float] | None = None   # one particle at this point
+    random: tuple[int, int] | None = None  # (count, seed): random centres in the box
     probes: list[tuple[float, float, float]] = field(default_factory=list)
     frame: dict | None = None              # sinusoidalCoeffs entries
     rayleigh_fraction: float = 0.2
     dump_text_every: int = 0               # LIGGGHTS text dump every n steps
     write_format: str = "ascii"
     extra_liggghts: str = ""
+    neighbor_skin: float = 0.0             # 0: 0.2 d
+    smoothing_passes: int = 0
+    integrate: bool = True                 # False: particles stay where created
 
     # ------------------------------------------------------------------ files
     def write(self, case: Path) -> Path:
@@ -149,7 +153,7 @@ liggghtsInput           "in.liggghts";
 liggghtsRestartInput    "in.liggghts.restart";
 couplingInterval        {self.coupling_interval};
 voidFractionModel       {self.void_fraction};
-dividedCoeffs {{ subPointRadius 0.75; smoothingPasses 0; }}
+dividedCoeffs {{ subPointRadius 0.75; smoothingPasses {self.smoothing_passes}; }}
 dragModel               {self.drag};
 pressureGradientForce   on;
 coarseGrainingFactor    {self.coarse_graining};
@@ -203,19 +207,20 @@ boundaryField
     def _liggghts(self, restart: bool) -> str:
         lx, ly, lz = self.size
         walls = "\n".join(
-            f"fix w{i} all wall/gran model hertz tangential history primitive type 1 {p} {v}"
+            f"fix w{i} all wall/gran model hertz tangential history primitive type 2 {p} {v}"
             for i, (p, v) in enumerate(
                 [("xplane", 0.0), ("xplane", lx), ("yplane", self.floor),
                  ("yplane", ly), ("zplane", 0.0), ("zplane", lz)]
             )
         )
-        materials = f"""fix m1 all property/global youngsModulus peratomtype {self.youngs}
-fix m2 all property/global poissonsRatio peratomtype {self.poisson}
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.9
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+        # type 1: particles, type 2: frictionless walls
+        materials = f"""fix m1 all property/global youngsModulus peratomtype {self.youngs} {self.youngs}
+fix m2 all property/global poissonsRatio peratomtype {self.poisson} {self.poisson}
+fix m3 all property/global coefficientRestitution peratomtypepair 2 0.9 0.9 0.9 0.9
+fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.0 0.0 0.0
 """
         if restart:
-            setup = "read_restart ${vibroBed_restartFile}\n"
+            setup = "atom_modify map array\nread_restart ${vibroBed_restartFile}\nnewton off\ncommunicate single vel yes\n"
             creation = ""
         else:
             setup = f"""atom_style granular
@@ -225,12 +230,20 @@ newton off
 communicate single vel yes
 units si
 region domain block 0 {lx} {self.floor} {ly} 0 {lz} units box
-create_box 1 domain
+create_box 2 domain
 """
             creation = ""
             if self.single is not None:
                 x, y, z = self.single
                 creation = f"create_atoms 1 single {x} {y} {z} units box\n"
+            elif self.random is not None:
+                n, seed = self.random
+                rng = np.random.default_rng(seed)
+                pts = rng.uniform((0, self.floor, 0), (lx, ly, lz), size=(n, 3))
+                creation = "".join(
+                    f"create_atoms 1 single {x:.9g} {y:.9g} {z:.9g} units box\n"
+                    for x, y, z in pts
+                )
             elif self.lattice_spacing > 0:
                 a = self.lattice_spacing
                 top = self.floor + self.bed_height
@@ -252,13 +265,13 @@ create_box 1 domain
                 "id x y z vx vy vz radius\ndump_modify dtxt sort id\n"
             )
         return f"""# vibroBed test case (generated)
-{setup}neighbor {0.2 * self.d} bin
+{setup}neighbor {self.neighbor_skin or 0.2 * self.d} bin
 neigh_modify delay 0
 {materials}pair_style gran model hertz tangential history
 pair_coeff * *
 timestep {self.dt_dem}
 {walls}
-{creation}fix integr all nve/sphere
+{creation}{"fix integr all nve/sphere" if self.integrate else "# fixed bed: no integrator"}
 fix cfd all couple/cfd couple_every {self.coupling_interval} mpi
 fix cfd2 all couple/cfd/force
 thermo_style custom step atoms ke

@@ -71,16 +71,18 @@ def test_analyse_case_finds_frames_and_frequency(lattice_case, tmp_path, capsys)
     # A second run may not overwrite the first one's results ...
     code = main(["analyse", str(lattice_case), "--output", str(output), "--quiet"])
     assert code == 1 and "already holds results" in capsys.readouterr().err
-    # ... unless asked to.
+    # ... unless asked to; the default spin-up is 5 periods.
     assert main(["analyse", str(lattice_case), "--output", str(output), "--quiet", "--overwrite",
                  "--pixel-size", "0.005"]) == 0
+    assert json.loads((output / "summary.json").read_text())["parameters"]["spin_up"] == pytest.approx(1.0)
 
 
 def test_correlate_bubbles_plot_and_report(lattice_case, tmp_path, capsys):
     for frequency in (5.0, 4.0):
         code = main(["correlate", str(lattice_case), "--frequency", str(frequency), "--pixel-size", "0.005",
                      "--output", str(tmp_path / f"f{frequency:g}"), "--quiet", "--spin-up", "1",
-                     "--time-tolerance", "1e-6", "--interpolate"])
+                     "--time-tolerance", "1e-6", "--interpolate", "--param", f"amplitude={frequency / 1000}",
+                     "--param", "model=GuoBoyce"])
         assert code == 0, capsys.readouterr().err
     r5 = json.loads((tmp_path / "f5" / "summary.json").read_text())["correlation"]["r"]["2T"]["mean"]
     r4 = json.loads((tmp_path / "f4" / "summary.json").read_text())["correlation"]["r"]["2T"]["mean"]
@@ -90,6 +92,13 @@ def test_correlate_bubbles_plot_and_report(lattice_case, tmp_path, capsys):
     points = json.loads((tmp_path / "sweep.json").read_text())["points"]
     assert sorted(p["parameter"] for p in points) == [4.0, 5.0]
     assert (tmp_path / "sweep.png").stat().st_size > 0 and (tmp_path / "sweep.csv").exists()
+    assert main(["plot", "sweep", str(tmp_path / "f5"), str(tmp_path / "f4"), "--parameter", "amplitude",
+                 "--output", str(tmp_path / "amplitude.png")]) == 0
+    points = json.loads((tmp_path / "amplitude.json").read_text())["points"]
+    assert sorted(p["parameter"] for p in points) == [0.004, 0.005]
+    assert main(["correlate", str(lattice_case), "--frequency", "5", "-o", str(tmp_path / "bad"), "-q",
+                 "--param", "amplitude"]) == 1
+    assert "NAME=VALUE" in capsys.readouterr().err
     assert main(["plot", "rt", str(tmp_path / "f5"), "--output", str(tmp_path / "rt.png")]) == 0
     code = main(["bubbles", str(lattice_case), "--pixel-size", "0.0025", "--output", str(tmp_path / "b"),
                  "--quiet", "--frequency", "5", "--spin-up", "1"])
@@ -165,7 +174,7 @@ def test_missing_frames_corrupt_file_and_missing_frequency(small_case, tmp_path,
     assert "missing frames" in capsys.readouterr().err
     assert main(["correlate", str(small_case), "-o", out, "--quiet"]) == 1
     assert "no --frequency given" in capsys.readouterr().err
-    vtu = next((small_case / "postProcessing").rglob("*.vtu"))
+    vtu = next((small_case / "postProcessing").rglob("internal.vtu"))
     vtu.write_bytes(b"\x00garbage" * 10)
     assert main(["correlate", str(small_case), "--frequency", "5", "-o", out, "--quiet", "--overwrite"]) == 1
     assert "corrupt VTK file" in capsys.readouterr().err
@@ -185,3 +194,47 @@ def test_console_script_help_and_usage_errors(tmp_path):
                             capture_output=True, text=True)
     assert result.returncode == 1 and "Traceback" not in result.stderr
     assert result.stderr.startswith("vibrobed analyse: error: missing frames")
+
+
+def test_bubbles_from_liggghts_dumps(tmp_path, capsys):
+    from vtk_cases import write_liggghts_dump
+
+    # 1 mm particles on a 1 mm lattice, 10 layers in a 10 mm slab (alpha = pi/6), with a
+    # 20 mm hole rising 3 mm per dump (1000 steps of 1e-5 s): u_b = 0.3 m/s.
+    axes = (np.arange(0.0005, 0.1, 0.001), np.arange(0.0005, 0.08, 0.001), np.arange(0.0005, 0.01, 0.001))
+    points = np.column_stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")])
+    dumps = tmp_path / "post"
+    dumps.mkdir()
+    for k in range(6):
+        keep = np.hypot(points[:, 0] - 0.05, points[:, 1] - (0.02 + 0.003 * k)) > 0.01
+        write_liggghts_dump(dumps / f"dump{1000 * k}.vtk", points[keep], np.full(keep.sum(), 0.0005))
+    code = main(["bubbles", str(dumps), "--dem-timestep", "1e-5", "--window", "0", "0.1", "0", "0.1",
+                 "--pixel-size", "0.002", "--threshold", "0.7", "--sensitivity", "-o", str(tmp_path / "out"), "-q"])
+    assert code == 0, capsys.readouterr().err
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())["bubbles"]
+    assert summary["D_b"]["mean"] == pytest.approx(0.02, abs=0.002)
+    assert summary["u_b"]["mean"] == pytest.approx(0.3, rel=0.02)
+    assert summary["free_surface_height"]["mean"] == pytest.approx(0.08, abs=0.002)
+    assert main(["bubbles", str(dumps), "--dem-timestep", "1e-5", "-o", str(tmp_path / "o2"), "-q"]) == 1
+    assert "need --window" in capsys.readouterr().err
+
+
+def test_camera_images_bright_bubbles(tmp_path, capsys):
+    import cv2
+
+    folder = tmp_path / "images"
+    folder.mkdir()
+    for k in range(4):
+        image = np.full((400, 200), 60, np.uint8)  # dark bed, 0.5 mm per camera pixel
+        image[:80] = 230  # bright freeboard at the top of the picture
+        cv2.circle(image, (100, 300 - 10 * k), 24, 220, -1)  # radius 24 px = 12 mm
+        cv2.imwrite(str(folder / f"frame_{k:04d}.png"), image)
+    code = main(["bubbles", str(folder), "--camera-pixel-size", "5e-4", "--fps", "100", "-o", str(tmp_path / "o"),
+                 "-q", "--sensitivity"])
+    assert code == 0, capsys.readouterr().err
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())["bubbles"]
+    assert summary["D_b"]["count"] == 4
+    assert summary["D_b"]["mean"] == pytest.approx(0.024, abs=5e-4)  # within one camera pixel
+    assert summary["free_surface_height"]["mean"] == pytest.approx(0.16, abs=1e-3)
+    assert main(["bubbles", str(folder), "--camera-pixel-size", "5e-4", "-o", str(tmp_path / "o3"), "-q"]) == 1
+    assert "need --fps" in capsys.readouterr().err

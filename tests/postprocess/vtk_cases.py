@@ -30,23 +30,42 @@ def alpha_field(centres: np.ndarray, time: float) -> np.ndarray:
     return (0.3 + 0.25 * np.sin(40 * x + 5 * time) * np.cos(20 * y)).astype(np.float32)
 
 
+_VTM_TEMPLATE = """<?xml version='1.0'?>
+<VTKFile type='vtkMultiBlockDataSet' version='1.0' byte_order='LittleEndian' header_type='UInt64'>
+  <vtkMultiBlockDataSet>
+    <DataSet name='internal' file='{stem}/internal.vtu' />
+    <Block name='boundary'>
+      <DataSet name='walls' file='{stem}/boundary/walls.vtp' />
+    </Block>
+  </vtkMultiBlockDataSet>
+  <FieldData>
+    <DataArray type='Float32' Name='TimeValue' NumberOfTuples='1' format='ascii'>
+{time}
+    </DataArray>
+  </FieldData>
+</VTKFile>
+"""
+
+
 def write_vtkwrite_series(case: Path, times, field: str = "alpha.particles", name: str = "vtkWrite",
                           mesh: pv.UnstructuredGrid | None = None) -> Path:
+    """The layout OpenFOAM v1912's vtkWrite produces (checked against a real run):
+    <case>_<index>.vtm naming <case>_<index>/internal.vtu and boundary/<patch>.vtp."""
     mesh = slab_mesh() if mesh is None else mesh
     out = case / "postProcessing" / name
     out.mkdir(parents=True, exist_ok=True)
+    walls = mesh.extract_surface(algorithm="dataset_surface").extract_cells(np.arange(4))
     entries = []
     for index, time in enumerate(times):
+        stem = f"{case.name}_{index:08d}"
+        (out / stem / "boundary").mkdir(parents=True, exist_ok=True)
         internal = mesh.copy()
         internal.cell_data[field] = alpha_field(internal.cell_centers().points, time)
         internal.cell_data["p"] = np.full(internal.n_cells, 1e5)
-        internal.field_data["TimeValue"] = np.array([time])
-        walls = mesh.extract_surface(algorithm="dataset_surface").extract_cells(np.arange(4))
-        boundary = pv.MultiBlock({"walls": walls.extract_surface(algorithm="dataset_surface")})
-        block = pv.MultiBlock({"internal": internal, "boundary": boundary})
-        file_name = f"{case.name}_{index * 10}.vtm"
-        block.save(out / file_name)
-        entries.append({"name": file_name, "time": time})
+        internal.save(out / stem / "internal.vtu")
+        walls.extract_surface(algorithm="dataset_surface").save(out / stem / "boundary" / "walls.vtp")
+        (out / f"{stem}.vtm").write_text(_VTM_TEMPLATE.format(stem=stem, time=time))
+        entries.append({"name": f"{stem}.vtm", "time": time})
     series = out / f"{case.name}.vtm.series"
     series.write_text(json.dumps({"file-series-version": "1.0", "files": entries}))
     return series

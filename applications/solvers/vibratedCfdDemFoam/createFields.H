@@ -53,11 +53,16 @@ surfaceScalarField phi
         IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
     fvc::flux(voidfraction*U)
 );
+phi.oldTime();
 
 label pRefCell = 0;
 scalar pRefValue = 0.0;
 setRefCell(p, piso.dict(), pRefCell, pRefValue);
 mesh.setFluxRequired(p.name());
+
+// U from the face fluxes (default) or from the momentum equation
+const bool fluxVelocity =
+    piso.dict().getOrDefault<bool>("velocityFromFlux", true);
 
 frameAcceleration frame(runTime, g.value());
 Info<< "Frame motion: " << frameAcceleration::implementation() << endl;

@@ -6,7 +6,19 @@
     const volScalarField rAU(1.0/UEqn.A());
     const surfaceScalarField epsf(fvc::interpolate(voidfraction));
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
-    surfaceScalarField phiHbyA("phiHbyA", epsf*fvc::flux(HbyA));
+    // face flux of HbyA with the old-time part taken from the old face flux
+    // (time-step-independent Rhie-Chow, the role of OpenFOAM's ddtCorr)
+    const surfaceScalarField epsf0(fvc::interpolate(voidfraction.oldTime()));
+    surfaceScalarField phiHbyA
+    (
+        "phiHbyA",
+        epsf*
+        (
+            fvc::flux(HbyA)
+          + fvc::interpolate(rAU*voidfraction.oldTime())/runTime.deltaT()
+           *(phi.oldTime()/epsf0 - fvc::flux(U.oldTime()))
+        )
+    );
     const surfaceScalarField Dp("Dp", epsf*fvc::interpolate(voidfraction*rAU));
 
     while (piso.correctNonOrthogonal())
@@ -34,8 +46,19 @@
         Info<< "continuity error: sum local = " << sumLocal << endl;
     }
 
-    // cell velocity from the face pressure gradients (consistent with phi,
-    // so a checkerboard pressure cannot hide from the momentum equation)
-    U = HbyA + rAU*voidfraction*fvc::reconstruct((phi - phiHbyA)/Dp);
+    // cell velocity from the conservative face fluxes: at a jump of the void
+    // fraction (bed surface, distributor, bubble edge) the momentum-equation
+    // reconstruction HbyA - rAU eps grad(p) smears the pressure jump over
+    // two cells and misses the interstitial velocity by tens of per cent;
+    // the flux reconstruction keeps eps U consistent with phi, which the
+    // drag needs (see docs/solvers/vibratedCfdDemFoam.md)
+    if (fluxVelocity)
+    {
+        U = fvc::reconstruct(phi)/voidfraction;
+    }
+    else
+    {
+        U = HbyA + rAU*voidfraction*fvc::reconstruct((phi - phiHbyA)/Dp);
+    }
     U.correctBoundaryConditions();
 }

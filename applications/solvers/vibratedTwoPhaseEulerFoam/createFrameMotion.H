@@ -57,13 +57,18 @@ const word frictionalPressureGradient
 (
     pimple.dict().getOrDefault<word>("frictionalPressureGradient", "implicit")
 );
-if (frictionalPressureGradient != "implicit")
+if
+(
+    frictionalPressureGradient != "implicit"
+ && frictionalPressureGradient != "explicit"
+)
 {
     FatalIOErrorInFunction(pimple.dict())
-        << "Entry frictionalPressureGradient " << frictionalPressureGradient
-        << " is not available: only implicit (the upstream pPrime grad(alpha)"
-        << " form) is implemented" << exit(FatalIOError);
+        << "Entry frictionalPressureGradient must be implicit or explicit, got "
+        << frictionalPressureGradient << exit(FatalIOError);
 }
+
+#include "createFrictionalPressureGradient.H"
 
 Info<< "Energy equations: " << (solveEnergy ? "solved" : "skipped (isothermal)")
     << endl;

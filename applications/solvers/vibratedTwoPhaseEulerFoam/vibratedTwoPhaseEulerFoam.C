@@ -18,7 +18,9 @@ Description
       - time-step control deltaT <= T/minStepsPerPeriod (controlDict) beside
         the Courant limit
       - PIMPLE switch solveEnergy (default yes): "no" skips the energy
-        equations of both phases for isothermal scenes.
+        equations of both phases for isothermal scenes
+      - PIMPLE switch frictionalPressureGradient implicit|explicit: explicit
+        adds grad(P_f) - P_f' grad(alpha) to the solids momentum equation.
 
 Usage
     system/controlDict:    minStepsPerPeriod 100;
@@ -35,6 +37,7 @@ Usage
 #include "fixedValueFvsPatchFields.H"
 #include "OFstream.H"
 #include "frameMotionModel.H"
+#include "frictionalStressModel.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -101,6 +104,7 @@ int main(int argc, char *argv[])
             if (faceMomentum)
             {
                 #include "pUf/UEqns.H"
+                #include "explicitFrictionalPressureGradient.H"
                 if (solveEnergy)
                 {
                     #include "EEqns.H"
@@ -111,6 +115,7 @@ int main(int argc, char *argv[])
             else
             {
                 #include "pU/UEqns.H"
+                #include "explicitFrictionalPressureGradient.H"
                 if (solveEnergy)
                 {
                     #include "EEqns.H"

@@ -83,7 +83,7 @@ class frictionalProbeCase
             return os.str();
         }
 
-        void writeCase(const label nCells, const scalar d, const scalar rho)
+        void writeCase(const scalar d, const scalar rho)
         {
             const fileName c(dir_/"constant");
             const fileName s(dir_/"system");
@@ -216,7 +216,6 @@ class frictionalProbeCase
                 );
             }
 
-            (void) nCells;
         }
 
         void writeMesh(const label nCells, const scalar h)
@@ -359,7 +358,7 @@ public:
             }
 
             mkDir(dir_);
-            writeCase(nCells, d, rho);
+            writeCase(d, rho);
 
             runTimePtr_.reset
             (

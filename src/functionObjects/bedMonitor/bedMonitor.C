@@ -30,7 +30,7 @@ Foam::functionObjects::bedMonitor::bedMonitor
 )
 :
     fvMeshFunctionObject(name, runTime, dict),
-    writeFile(mesh_, name, typeName, dict),
+    writeFile(mesh_, name, typeName, dict),   // postProcessing/<name>/<t0>/bedMonitor.dat
     bottomPatchi_(-1),
     topPatchi_(-1),
     pName_("p"),
@@ -45,7 +45,6 @@ Foam::functionObjects::bedMonitor::bedMonitor
 
     if (Pstream::master())
     {
-        resetFile("bedMonitor");
         writeFileHeader(file());
     }
 }

@@ -27,6 +27,11 @@ Foam::voidFractionModel::voidFractionModel
 {
     // tolerance for points on the outer faces
     bounds_.inflate(1e-9);
+
+    // build the search data on every rank now: tetBasePtIs() is collective,
+    // and later only the ranks that hold a particle search
+    (void)mesh_.tetBasePtIs();
+    (void)mesh_.cellTree();
 }
 
 

@@ -1,0 +1,184 @@
+"""vibroBed: physics and behaviour tests of vibratedCfdDemFoam (CFD-DEM with LIGGGHTS).
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import math
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+from cfddem_case import (
+    DRAG_LAWS, CfdDemCase, ergun_gradient, read_internal_field, read_probes,
+    read_text_dump, terminal_velocity,
+)
+
+pytestmark = pytest.mark.foam
+
+RHO_G = 1.2
+G = 9.81
+
+
+def packed_bed(**kw) -> CfdDemCase:
+    """Fixed simple-cubic bed of 1 mm spheres (16 layers, eps = 0.5477) below Umf."""
+    x = 4.2e-3
+    probes = [(x, 2.1e-3 * (j + 0.5), x) for j in range(15)]
+    base = dict(u_in=0.4, size=(8.4e-3, 31.5e-3, 8.4e-3), cells=(4, 15, 4),
+                bed_height=16.8e-3, end_time=0.02, write_interval=0.02,
+                integrate=False, probes=probes)
+    base.update(kw)
+    return CfdDemCase(**base)
+
+
+EPS_LATTICE = 1 - 8 * math.pi / 6 * 1e-9 / (2.1e-3) ** 3
+
+
+@pytest.mark.parametrize("model", ["centre", "divided"])
+def test_packed_bed_gives_ergun_pressure_drop(cfddem_run, model):
+    case, _ = cfddem_run(packed_bed(void_fraction=model))
+    t, p = read_probes(case, "p")
+    p = p[-1] * RHO_G
+    eps = read_probes(case, "voidfraction")[1][-1]
+    assert np.allclose(eps[1:9], EPS_LATTICE, rtol=1e-9)
+    # interior of the bed (cells 3..6, away from its two surfaces)
+    grad = -(p[6] - p[3]) / (3 * 2.1e-3)
+    expected = ergun_gradient(EPS_LATTICE, 0.4, 1e-3) + RHO_G * G
+    assert grad == pytest.approx(expected, rel=0.01)
+    # the interstitial velocity in the bed is U_s/eps
+    u = read_probes(case, "U")[1][-1].reshape(-1, 3)[:, 1]
+    assert u[4] == pytest.approx(0.4 / EPS_LATTICE, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_fluidized_bed_carries_its_weight(cfddem_run):
+    case, _ = cfddem_run(CfdDemCase(
+        u_in=1.3, size=(8.4e-3, 42e-3, 8.4e-3), cells=(4, 20, 4), bed_height=8.4e-3,
+        end_time=0.4, write_interval=0.4, probes=[(4.2e-3, 1.05e-3, 4.2e-3)]))
+    t, p = read_probes(case, "p")
+    dp = p[(t > 0.15), 0].mean() * RHO_G
+    n = 512
+    weight = n * math.pi / 6 * 1e-9 * (2500 - RHO_G) * G / (8.4e-3) ** 2
+    gas_column = RHO_G * G * 42e-3
+    # measured: -5.7 % (part of the bed keeps resting on the floor)
+    assert dp == pytest.approx(weight + gas_column, rel=0.10)
+    # a bed that stayed fixed would need the Ergun drop (119 Pa here): it expanded instead
+    ergun = ergun_gradient(EPS_LATTICE, 1.3, 1e-3) * 8.4e-3
+    assert dp < 0.85 * ergun
+
+
+@pytest.mark.parametrize("law", sorted(DRAG_LAWS))
+def test_single_particle_reaches_terminal_velocity(cfddem_run, law):
+    d = 60e-6
+    case, _ = cfddem_run(CfdDemCase(
+        size=(2e-3, 80e-3, 2e-3), cells=(1, 40, 1), closed_bottom=True,
+        single=(1e-3, 75e-3, 1e-3), d=d, dt_dem=5e-7, coupling_interval=200,
+        end_time=0.2, write_interval=0.2, floor=0.0, lattice_spacing=0,
+        dump_text_every=400000, neighbor_skin=2e-3, drag=law))
+    row = read_text_dump(case / "particles_400000.txt")[0]
+    eps = 1 - math.pi / 6 * d**3 / (2e-3) ** 3
+    w = terminal_velocity(DRAG_LAWS[law], d, 2500, eps)
+    # gas velocity of the particle's cell (tiny: the displaced gas)
+    U = read_internal_field(case / "0.2" / "U").reshape(-1, 3)
+    cell = int(row[2] / 2e-3)
+    slip = U[cell, 1] - row[5]
+    assert slip == pytest.approx(w, rel=0.005)
+    assert row[2] < 0.05  # it did fall
+
+
+def _logged_volumes(log: str) -> list[tuple[float, float]]:
+    pat = r"particle volume ([-+.\deE]+) m3, mapped ([-+.\deE]+) m3"
+    return [(float(a), float(b)) for a, b in re.findall(pat, log)]
+
+
+@pytest.mark.parametrize("cells,passes", [((4, 13, 4), 0), ((8, 26, 8), 0), ((8, 26, 8), 3)])
+def test_divided_void_fraction_conserves_particle_volume(cfddem_run, cells, passes):
+    """Random spheres, many cut by walls and by cell faces (cells down to 1.05 d)."""
+    case, proc = cfddem_run(CfdDemCase(
+        cells=cells, random=(120, 4711), integrate=False, void_fraction="divided",
+        end_time=2e-4, write_interval=1e-4, floor=0.0, u_in=0.1,
+        smoothing_passes=passes))
+    vols = _logged_volumes(proc.stdout)
+    total = 120 * math.pi / 6 * 1e-9
+    assert len(vols) == 2
+    for v, mapped in vols:
+        assert v == pytest.approx(total, rel=1e-12)
+        assert mapped == pytest.approx(total, rel=1e-12)
+    # and the written field carries the same solid volume
+    nx, ny, nz = cells
+    vcell = 8.4e-3 * 27.3e-3 * 8.4e-3 / (nx * ny * nz)
+    eps = read_internal_field(case / "0.0002" / "voidfraction")
+    assert np.all((eps > 0) & (eps <= 1))
+    assert np.sum(1 - eps) * vcell == pytest.approx(total, rel=1e-9)
+
+
+def test_centre_void_fraction_loses_volume_outside_but_conserves_inside(cfddem_run):
+    case, proc = cfddem_run(CfdDemCase(
+        random=(300, 4711), integrate=False, void_fraction="centre",
+        end_time=1e-4, write_interval=1e-4, floor=0.0, u_in=0.1))
+    (v, mapped), = _logged_volumes(proc.stdout)
+    assert mapped == pytest.approx(v, rel=1e-12)  # all centres lie inside the mesh
+
+
+def test_overfilled_cell_stops_with_numbers(cfddem_run):
+    # 1 mm spheres in 0.7 mm cells with the centre model: eps < 0
+    _, proc = cfddem_run(packed_bed(cells=(12, 45, 12), void_fraction="centre"), check=False)
+    assert proc.returncode != 0
+    assert re.search(r"Void fraction -[\d.]+(e-?\d+)? <= 0 in cell \d+", proc.stdout)
+    assert "solid volume" in proc.stdout
+
+
+def test_dem_time_step_above_rayleigh_limit_stops(cfddem_run):
+    # t_R = 6.12e-5 s for 1 mm, Y = 5 MPa; 5e-5 s is 0.82 t_R
+    _, proc = cfddem_run(packed_bed(dt_dem=5e-5, coupling_interval=2), check=False)
+    assert proc.returncode != 0
+    assert re.search(r"exceeds rayleighFraction 0\.2\d* x Rayleigh time 6\.119\d*e-05 s", proc.stdout)
+
+
+def test_particles_leaving_the_domain_are_counted(cfddem_run):
+    # a particle shot up through an open LIGGGHTS top (no wall there)
+    case = CfdDemCase(
+        size=(2e-3, 20e-3, 2e-3), cells=(1, 10, 1), single=(1e-3, 15e-3, 1e-3),
+        lattice_spacing=0, end_time=0.01, write_interval=1.0, floor=0.0, u_in=0.0,
+        neighbor_skin=2e-3, extra_liggghts="set atom 1 vy 2.0\nunfix w3")
+    _, proc = cfddem_run(case)
+    assert re.search(r"1 particles left the DEM domain in this step \(1 in total, 0 remain\)",
+                     proc.stdout)
+
+
+@pytest.mark.mpi
+def test_two_ranks_agree_with_one(cfddem_run):
+    serial, _ = cfddem_run(packed_bed(), name="serial")
+    par, _ = cfddem_run(packed_bed(), name="parallel", np_=2)
+    p1 = read_probes(serial, "p")[1][-1]
+    p2 = read_probes(par, "p")[1][-1]
+    assert np.allclose(p1, p2, rtol=1e-7, atol=1e-9 * abs(p1).max())
+    # a moving bed: same particles, same DEM steps, forces and positions agree
+    mov = dict(u_in=1.3, size=(8.4e-3, 42e-3, 8.4e-3), cells=(4, 20, 4),
+               bed_height=8.4e-3, end_time=0.01, write_interval=0.01,
+               probes=[(4.2e-3, 1.05e-3, 4.2e-3)])
+    s2, _ = cfddem_run(CfdDemCase(**mov), name="mserial")
+    m2, _ = cfddem_run(CfdDemCase(**mov), name="mparallel", np_=2)
+    ps = read_probes(s2, "p")[1][:, 0]
+    pm = read_probes(m2, "p")[1][:, 0]
+    assert np.allclose(ps, pm, rtol=1e-4)
+
+
+def test_restart_continues_like_the_uninterrupted_run(cfddem_run, run_foam):
+    base = dict(u_in=1.3, size=(8.4e-3, 42e-3, 8.4e-3), cells=(4, 20, 4),
+                bed_height=8.4e-3, write_interval=0.01, write_format="binary",
+                probes=[(4.2e-3, 1.05e-3, 4.2e-3)])
+    full, _ = cfddem_run(CfdDemCase(end_time=0.02, **base), name="full")
+    part, _ = cfddem_run(CfdDemCase(end_time=0.01, **base), name="part")
+    assert (part / "restart" / "liggghts_0.01.restart").is_file()
+    # continue to 0.02 from the checkpoint at 0.01
+    ctrl = part / "system" / "controlDict"
+    ctrl.write_text(ctrl.read_text().replace("endTime 0.01;", "endTime 0.02;"))
+    proc = run_foam(["vibratedCfdDemFoam"], cwd=part, log="log.restart")
+    assert "restarting LIGGGHTS from" in proc.stdout
+    t1, p1 = read_probes(full, "p")
+    t2, p2 = read_probes(part, "p")
+    assert t2[-1] == pytest.approx(0.02)
+    assert np.allclose(p1[t1 > 0.0101, 0], p2[t2 > 0.0101, 0], rtol=1e-6, atol=1e-9)

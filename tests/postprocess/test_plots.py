@@ -1,0 +1,59 @@
+"""vibroBed tests: figures are written and their data readers check input.
+
+License: GPL-3.0-or-later
+"""
+
+import numpy as np
+import pytest
+
+from synthetic import Lattice, lattice_frames
+from vibrobed import plots
+from vibrobed.bubbles import DetectionSettings, detect_bubbles
+from vibrobed.errors import VibrobedError
+from vibrobed.frames import PixelGrid
+
+
+def _png_size(path):
+    import cv2
+    image = cv2.imread(str(path))
+    assert image is not None
+    return image.shape
+
+
+def test_snapshot_strip_outlines_bubbles(tmp_path):
+    grid = PixelGrid(0, 0.2, 0, 0.35, 2e-3)
+    frames = list(lattice_frames(Lattice(), grid, 2, 2))[-4:]
+    snapshots = [(f, detect_bubbles(f, DetectionSettings(), keep_labels=True)) for f in frames]
+    path = plots.snapshot_strip(snapshots, tmp_path / "strip.png", "lattice")
+    height, width, _ = _png_size(path)
+    assert width > height * 0.8  # four panels side by side
+    import cv2
+    image = cv2.imread(str(path))
+    red = (image[:, :, 2] > 200) & (image[:, :, 1] < 80) & (image[:, :, 0] < 80)
+    assert red.sum() > 100  # outlines drawn
+    with pytest.raises(VibrobedError):
+        plots.snapshot_strip([], tmp_path / "empty.png")
+
+
+def test_frictional_csv_reader(tmp_path):
+    path = tmp_path / "c.csv"
+    path.write_text("# model: GuoBoyce\n# gammaDot: 1\n# alphaMax: 0.63\nalpha,Pc,Pf,PfPrime,nuf,muf\n"
+                    "0.55,1,2,3,4,5\n0.60,10,20,30,40,50\n")
+    metadata, columns = plots.read_frictional_csv(path)
+    assert metadata == {"model": "GuoBoyce", "gammaDot": "1", "alphaMax": "0.63"}
+    assert np.allclose(columns["Pf"], [2, 20])
+    path.write_text("alpha,Pc,Pf,PfPrime,nuf,muf\n0.5,1,x,3,4,5\n")
+    with pytest.raises(VibrobedError, match="non-numeric"):
+        plots.read_frictional_csv(path)
+    with pytest.raises(VibrobedError, match="cannot read"):
+        plots.read_frictional_csv(tmp_path / "missing.csv")
+
+
+def test_series_sweep_and_histogram_files(tmp_path):
+    rows = [{"t": 0.1 * k, "r_2T": 0.9, "r_1T": 0.2} for k in range(10)]
+    assert _png_size(plots.correlation_series(rows, tmp_path / "r.png", 0.3))[0] > 100
+    assert _png_size(plots.sweep([5, 3, 7], [0.8, 0.4, 0.5], [0.05, None, 0.1], tmp_path / "s.png", "f [Hz]"))[0] > 100
+    edges = np.arange(0, 0.05, 0.001)
+    assert _png_size(plots.bubble_size_histogram(edges, np.ones(edges.size - 1, int), tmp_path / "h.png"))[0] > 100
+    with pytest.raises(VibrobedError, match="no correlation pairs"):
+        plots.correlation_series([], tmp_path / "x.png")

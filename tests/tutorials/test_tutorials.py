@@ -1,0 +1,113 @@
+"""vibroBed: the committed TFM tutorials regenerate identically and run on 2 ranks.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vibrobed_cases import load
+from vibrobed_cases.generator import case_files
+
+REPO = Path(__file__).resolve().parents[2]
+TUTORIALS = REPO / "tutorials" / "vibratedTwoPhaseEulerFoam"
+NAMES = ["vibratedBed2D", "freeBubbling2D"]
+PERIODS = 3          # shortened run: VIBROBED_END_PERIODS
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_tutorial_regenerates_without_difference(name):
+    case = TUTORIALS / name
+    files = case_files(load(case / "params.toml"))
+    for rel, text in files.items():
+        assert (case / rel).exists(), f"{name}/{rel} missing"
+        assert (case / rel).read_text() == text, f"{name}/{rel} differs from the template"
+    listed = set(files)
+    for sub in ("0.orig", "constant", "system"):
+        for path in (case / sub).rglob("*"):
+            if path.is_file():
+                assert path.relative_to(case).as_posix() in listed, f"stray file {path}"
+
+
+def test_tutorials_are_the_advertised_scenes():
+    vib = load(TUTORIALS / "vibratedBed2D" / "params.toml")
+    free = load(TUTORIALS / "freeBubbling2D" / "params.toml")
+    assert vib.values["vibration"]["frequency"] == 5.0
+    assert vib.values["vibration"]["amplitude"] == 4.5e-3
+    assert vib.resolved["U_Umf"] == 1.4 and vib.resolved["frameMotion"] == "sinusoidal"
+    assert vib.values["friction"]["model"] == "GuoBoyce"
+    assert free.resolved["frameMotion"] == "none"
+    # the same bed otherwise
+    for section in ("particles", "gas", "bed", "flow", "friction", "mesh", "time", "run"):
+        assert vib.values[section] == free.values[section], section
+
+
+def _bed_monitor(case: Path) -> np.ndarray:
+    files = [f for f in (case / "postProcessing" / "bedMonitor").rglob("*.dat")
+             if f.stat().st_size > 0]
+    assert files, "no bedMonitor output"
+    header = [l for l in files[0].read_text().splitlines() if l.startswith("# Time")][0]
+    cols = header[1:].split()
+    data = np.loadtxt(files[0], comments="#")
+    return cols, data
+
+
+@pytest.mark.foam
+@pytest.mark.mpi
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NAMES)
+def test_tutorial_runs_on_two_ranks(name, foam_case, run_foam, foam_env):
+    case = foam_case(TUTORIALS / name)
+    params = load(case / "params.toml")
+    T = params.resolved["period"]
+    run_foam(f"VIBROBED_END_PERIODS={PERIODS} ./Allrun", cwd=case, log="log.Allrun",
+             timeout=1800)
+    log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
+    assert "FOAM FATAL" not in log
+    assert not re.search(r"\bnan\b", log, re.I), "NaN in the solver log"
+    assert re.search(r"^End\s*$", log, re.M), "the solver did not finish"
+    times = [float(t) for t in re.findall(r"^Time = (\S+)", log, re.M)]
+    assert times[-1] == pytest.approx(PERIODS * T, rel=1e-9)
+
+    # frames of alpha.particles at k T/N, nothing else in them
+    series = list((case / "postProcessing" / "vtkWrite").glob("*.series"))
+    assert len(series) == 1
+    frames = json.loads(series[0].read_text())["files"]
+    n = params.values["time"]["frames_per_period"]
+    got = np.array([f["time"] for f in frames])
+    want = np.arange(1, PERIODS * n + 1) * T / n
+    assert got.shape == want.shape and np.allclose(got, want, rtol=0, atol=1e-9 * T)
+    text = (case / "postProcessing" / "vtkWrite" / frames[-1]["name"]).read_text(errors="replace")
+    assert "internal.vtu" in text
+
+    # solids mass conserved; the gas carries the bed weight once fluidized
+    cols, data = _bed_monitor(case)
+    mass = data[:, cols.index("Ms")]
+    assert mass[0] == pytest.approx(params.resolved["solids_mass"], rel=1e-3)
+    assert np.max(np.abs(mass / mass[0] - 1)) < 1e-4
+    t = data[:, 0]
+    late = t > (PERIODS - 1) * T
+    weight = params.resolved["solids_mass"] * 9.81 / (
+        params.values["bed"]["width"] * params.values["bed"]["thickness"])
+    assert np.mean(data[late, cols.index("dp")]) == pytest.approx(weight, rel=0.2)
+
+    # the vibration the solver applied
+    fm = next((case / "postProcessing" / "frameMotion").rglob("*.dat"))
+    motion = np.loadtxt(fm, comments="#")
+    A = params.values["vibration"]["amplitude"]
+    if A > 0:
+        assert np.max(np.abs(motion[:, 2])) == pytest.approx(A, rel=0.02)
+    else:
+        assert np.max(np.abs(motion[:, 1:4])) == 0
+
+    if shutil.which("vibrobed", path=foam_env.get("PATH")):
+        summary = case / "analysis" / "summary.json"
+        assert summary.exists(), (case / "log.vibrobed").read_text()[-2000:]
+        assert json.loads(summary.read_text())
