@@ -148,3 +148,27 @@ def test_openfoam_reads_every_dictionary(tmp_path, variant):
     nz = 2 if "bed.geometry='3D'" in variant else 1
     assert values.count(0.58) == 20 * 10 * nz
     assert values[0] == len(values) - 1 == 20 * 35 * nz      # List<scalar> size, then values
+
+
+@pytest.mark.foam
+@pytest.mark.parametrize("variant", [["vibration.amplitude=0", *OSC], [*OSC],
+                                     ["bed.geometry='3D'", "bed.thickness=0.02"]],
+                         ids=["gas-oscillation", "vibration+oscillation", "thin-3D"])
+def test_variants_run_a_few_steps(tmp_path, variant, run_foam):
+    """The variants the tutorials do not cover start and step with the solver."""
+    case = tmp_path / "c"
+    write_case(load(EXAMPLE, [*variant, "bed.width=0.05", "bed.height=0.1", "bed.h0=0.04",
+                              "mesh.cell_size='5 mm'", "time.end_periods=0.05", "run.ranks=1",
+                              "run.analyse=false"]), case)
+    run_foam("./Allrun", cwd=case, log="log.Allrun", timeout=600)
+    log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
+    assert "FOAM FATAL" not in log and not re.search(r"\bnan\b", log, re.I)
+    assert re.search(r"^End\s*$", log, re.M)
+    mon = next(p for p in (case / "postProcessing" / "bedMonitor").rglob("*.dat")
+               if p.stat().st_size)
+    rows = [l.split() for l in mon.read_text().splitlines() if not l.startswith("#")]
+    cols = [l for l in mon.read_text().splitlines() if l.startswith("# Time")][0][1:].split()
+    mass = [float(r[cols.index("Ms")]) for r in rows]
+    expected = load(case / "params.toml").resolved["solids_mass"]
+    assert mass[0] == pytest.approx(expected, rel=1e-3)
+    assert max(abs(m / mass[0] - 1) for m in mass) < 1e-5

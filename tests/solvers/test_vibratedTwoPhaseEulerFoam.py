@@ -163,3 +163,38 @@ def test_serial_and_two_ranks_agree_and_mass_conserved(foam_env, run_foam,
         drift = np.abs(r["Ms"] - r["Ms"][0]).max() / r["Ms"][0]
         # stated tolerance: 1e-6 relative (measured 3e-7 over 250 steps)
         assert drift < 1e-6, f"solids mass drift {drift:.3g}"
+
+
+def test_explicit_frictional_pressure_gradient_option(foam_env, run_foam,
+                                                      tmp_path):
+    """frictionalPressureGradient explicit (GuoBoyce, kinetic theory) on the
+    reduced vibrated bed, 100 steps: it runs, conserves the solids, acts
+    (the solution differs from implicit) and stays close to implicit for a
+    bed that starts at rest (gamma-dot ~ 0, so the added term is small)."""
+    lib = Path(foam_env["FOAM_USER_LIBBIN"]) / \
+        "libvibroBedFrictionalStressModels.so"
+    if not lib.exists():
+        pytest.skip("libvibroBedFrictionalStressModels not built")
+    res = {}
+    for mode in ("implicit", "explicit"):
+        case = write_case(tmp_path / mode, foam_env, BedCase(
+            width=0.05, height=0.15, nx=10, ny=30, bed_height=0.05,
+            alpha_bed=0.58, inlet_velocity=0.064, d_p=238e-6, end_time=0.02,
+            delta_t=2e-4, frame=sinusoidal(4.5e-3, 5.0), bed_monitor=True,
+            solve_energy=False, kinetic_theory="GuoBoyce", alpha_max=0.63,
+            extra_libs=["libvibroBedFrictionalStressModels.so"]))
+        fv = case / "system" / "fvSolution"
+        fv.write_text(re.sub(r"(PIMPLE\s*\{)",
+                             rf"\g<1>\n    frictionalPressureGradient {mode};",
+                             fv.read_text(), count=1))
+        prepare(case, run_foam)
+        proc = run_solver(case, run_foam)
+        if mode == "explicit":
+            assert "Explicit frictional pressure gradient on phase " \
+                   "particles" in proc.stdout
+        res[mode] = bed_monitor(case)
+    imp, exp = res["implicit"], res["explicit"]
+    for r in (imp, exp):
+        assert np.abs(r["Ms"] - r["Ms"][0]).max() / r["Ms"][0] < 1e-6
+    diff = np.abs(exp["dp"] - imp["dp"]).max() / np.mean(imp["dp"])
+    assert 0 < diff < 0.1, f"explicit vs implicit dp: {diff:.3g}"

@@ -155,6 +155,13 @@ Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
             continue;
         }
         label hint = centreCell[i];
+        if (hint >= 0 && sphereInCell(xc, rs, hint))
+        {
+            // every sub-point lies in the centre cell
+            for (label s = 0; s < nSub; ++s) cells[i*nSub + s] = hint;
+            found[i] = nSub;
+            continue;
+        }
         for (label s = 0; s < nSub; ++s)
         {
             const label c = locate(xc + rs*offsets_[s], hint);

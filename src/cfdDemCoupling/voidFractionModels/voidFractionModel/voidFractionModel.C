@@ -87,6 +87,28 @@ Foam::label Foam::voidFractionModel::locate
 }
 
 
+bool Foam::voidFractionModel::sphereInCell
+(
+    const point& p,
+    const scalar r,
+    const label c
+) const
+{
+    const vectorField& Sf = mesh_.faceAreas();
+    const vectorField& Cf = mesh_.faceCentres();
+    const labelUList& own = mesh_.faceOwner();
+    for (const label f : mesh_.cells()[c])
+    {
+        const vector n = (own[f] == c ? 1 : -1)*Sf[f]/mag(Sf[f]);
+        if (((Cf[f] - p) & n) < r)
+        {
+            return false;
+        }
+    }
+    return true;
+}
+
+
 void Foam::voidFractionModel::locateCentres
 (
     const particleSet& parts,
@@ -94,12 +116,18 @@ void Foam::voidFractionModel::locateCentres
 ) const
 {
     const label n = parts.size();
-    const labelList hints(cells.size() == n ? cells : labelList(n, -1));
     cells.setSize(n);
+    Map<label> newTagCell(2*n);
     for (label i = 0; i < n; ++i)
     {
-        cells[i] = locate(parts.x[i], hints[i]);
+        const label hint = tagCell_.lookup(parts.tag[i], -1);
+        cells[i] = locate(parts.x[i], hint);
+        if (cells[i] >= 0)
+        {
+            newTagCell.insert(parts.tag[i], cells[i]);
+        }
     }
+    tagCell_.transfer(newTagCell);
 }
 
 

@@ -30,6 +30,7 @@ Usage
 #include "runTimeSelectionTables.H"
 #include "autoPtr.H"
 #include "boundBox.H"
+#include "Map.H"
 
 namespace Foam
 {
@@ -44,8 +45,14 @@ protected:
     //- This rank's mesh bounds
     boundBox bounds_;
 
+    //- Last cell of each particle, by LIGGGHTS tag (search hints)
+    mutable Map<label> tagCell_;
+
     //- Cell holding p, trying hint and its neighbours first; -1 if not here
     label locate(const point& p, const label hint) const;
+
+    //- Does the sphere (p, r) lie inside the (convex) cell c?
+    bool sphereInCell(const point& p, const scalar r, const label c) const;
 
 public:
 
