@@ -6,6 +6,7 @@ License: GPL-3.0-or-later
 from __future__ import annotations
 
 import re
+import resource
 import sys
 import time
 from pathlib import Path
@@ -32,6 +33,13 @@ def bed() -> CfdDemCase:
         coarse_graining=CG)
 
 
+def _child_cpu() -> float:
+    """User + system CPU seconds of finished child processes (the machine is shared:
+    wall-clock ratios are noisy, CPU ratios less so)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 @pytest.mark.parametrize("nprocs", [1, 2])
 def test_coupling_overhead(tmp_path, run_foam, nprocs):
     case = bed().write(tmp_path / "coupled")
@@ -39,10 +47,12 @@ def test_coupling_overhead(tmp_path, run_foam, nprocs):
     mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs)]
     if nprocs > 1:
         run_foam(["decomposePar", "-force"], cwd=case)
+    c0 = _child_cpu()
     t0 = time.perf_counter()
     proc = run_foam(mpi + ["vibratedCfdDemFoam"] + (["-parallel"] if nprocs > 1 else []),
                     cwd=case, log="log.solver")
     coupled = time.perf_counter() - t0
+    coupled_cpu = _child_cpu() - c0
     m = re.search(r"DEM ([\d.eE+-]+), exchange ([\d.eE+-]+), mapping/forces ([\d.eE+-]+)",
                   proc.stdout)
     dem_in, exch, mapping = (float(v) for v in m.groups())
@@ -55,15 +65,18 @@ def test_coupling_overhead(tmp_path, run_foam, nprocs):
     steps = int(round(SIM_TIME / 1e-5))
     script += f"fix grav all gravity 9.81 vector 0 -1 0\nrun {steps}\n"
     (alone / "in.alone").write_text(script)
+    c0 = _child_cpu()
     t0 = time.perf_counter()
     run_foam(mpi + ["liggghts", "-in", "in.alone", "-screen", "screen.txt", "-log", "log.txt"],
              cwd=alone)
     dem_alone = time.perf_counter() - t0
+    alone_cpu = _child_cpu() - c0
 
     ratio = coupled / dem_alone
     print(f"\n[cfddem benchmark] ranks={nprocs} particles={n_particles} DEM steps={steps}: "
           f"coupled {coupled:.2f} s, LIGGGHTS alone {dem_alone:.2f} s, ratio {ratio:.2f} "
           f"(target <= 1.25); inside the coupled run: DEM {dem_in:.2f} s, exchange "
           f"{exch:.3f} s, mapping/forces {mapping:.2f} s; "
-          f"{coupled / SIM_TIME:.1f} s per simulated second")
+          f"{coupled / SIM_TIME:.1f} s per simulated second; CPU time coupled "
+          f"{coupled_cpu:.2f} s vs alone {alone_cpu:.2f} s, ratio {coupled_cpu / alone_cpu:.2f}")
     assert coupled > 0 and dem_alone > 0

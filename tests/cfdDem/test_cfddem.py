@@ -182,3 +182,25 @@ def test_restart_continues_like_the_uninterrupted_run(cfddem_run, run_foam):
     t2, p2 = read_probes(part, "p")
     assert t2[-1] == pytest.approx(0.02)
     assert np.allclose(p1[t1 > 0.0101, 0], p2[t2 > 0.0101, 0], rtol=1e-6, atol=1e-9)
+
+
+def test_particle_and_gas_feel_the_same_frame_gravity(cfddem_run):
+    """A 2 mm sphere in free flight in the vibrated container follows y'' = g_eff,y(t)."""
+    A, f, y0, T_end = 2e-3, 20.0, 30e-3, 0.05
+    case, _ = cfddem_run(CfdDemCase(
+        size=(4e-3, 40e-3, 4e-3), cells=(1, 10, 1), closed_bottom=True, d=2e-3,
+        single=(2e-3, y0, 2e-3), lattice_spacing=0, floor=0.0,
+        end_time=T_end, write_interval=T_end, neighbor_skin=2e-3,
+        dump_text_every=5000,
+        frame=dict(amplitude=A, frequency=f, phase=0, direction="(0 1 0)", startTime=0,
+                   rampPeriods=0)))
+    w = 2 * math.pi * f
+    row = read_text_dump(case / "particles_5000.txt")[0]
+    y_free = y0 - 0.5 * G * T_end**2                       # no vibration: 17.7 mm
+    y_exp = y_free - A * math.sin(w * T_end) + A * w * T_end  # with a(t) = -A w^2 sin(wt)
+    assert abs(row[2] - y_exp) < 0.02 * abs(y_free - y_exp)
+    assert row[5] == pytest.approx(-G * T_end + A * w * (1 - math.cos(w * T_end)), abs=2e-3)
+    # the gas side logged the same g_eff(t) = g - a(t)
+    data = np.loadtxt(case / "postProcessing" / "frameMotion" / "0" / "frameMotion.dat")
+    t, gy = data[:, 0], data[:, 8]
+    assert np.allclose(gy, -G + A * w**2 * np.sin(w * t), atol=1e-9 * A * w**2 + 1e-9)

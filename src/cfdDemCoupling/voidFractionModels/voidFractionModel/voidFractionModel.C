@@ -71,13 +71,15 @@ Foam::label Foam::voidFractionModel::locate
     }
     if (hint >= 0)
     {
-        if (mesh_.pointInCell(p, hint, polyMesh::FACE_DIAG_TRIS))
+        // face-plane test: exact for convex cells with planar faces (the
+        // hexahedra of blockMesh); anything else falls back to the octree
+        if (sphereInCell(p, 0, hint))
         {
             return hint;
         }
         for (const label nb : mesh_.cellCells()[hint])
         {
-            if (mesh_.pointInCell(p, nb, polyMesh::FACE_DIAG_TRIS))
+            if (sphereInCell(p, 0, nb))
             {
                 return nb;
             }
