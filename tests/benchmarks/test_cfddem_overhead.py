@@ -24,11 +24,11 @@ D = 238e-6 * CG
 SIM_TIME = 0.1
 
 
-def bed() -> CfdDemCase:
+def bed(interval: int = 50) -> CfdDemCase:
     """The tutorial's bed (4250 parcels), unvibrated, U = 1.39 Umf."""
     return CfdDemCase(
         u_in=0.064, size=(40e-3, 80e-3, 4e-3), cells=(10, 20, 1), d=D, floor=0.0,
-        lattice_spacing=1.02 * D, bed_height=20e-3, dt_dem=1e-5, coupling_interval=50,
+        lattice_spacing=1.02 * D, bed_height=20e-3, dt_dem=1e-5, coupling_interval=interval,
         end_time=SIM_TIME, write_interval=10.0, void_fraction="divided",
         coarse_graining=CG)
 
@@ -40,9 +40,9 @@ def _child_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-@pytest.mark.parametrize("nprocs", [1, 2])
-def test_coupling_overhead(tmp_path, run_foam, nprocs):
-    case = bed().write(tmp_path / "coupled")
+@pytest.mark.parametrize("nprocs,interval", [(1, 50), (1, 100), (2, 50), (2, 100)])
+def test_coupling_overhead(tmp_path, run_foam, nprocs, interval):
+    case = bed(interval).write(tmp_path / "coupled")
     run_foam(["blockMesh"], cwd=case)
     mpi = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs)]
     if nprocs > 1:
@@ -73,7 +73,7 @@ def test_coupling_overhead(tmp_path, run_foam, nprocs):
     alone_cpu = _child_cpu() - c0
 
     ratio = coupled / dem_alone
-    print(f"\n[cfddem benchmark] ranks={nprocs} particles={n_particles} DEM steps={steps}: "
+    print(f"\n[cfddem benchmark] ranks={nprocs} couplingInterval={interval} particles={n_particles} DEM steps={steps}: "
           f"coupled {coupled:.2f} s, LIGGGHTS alone {dem_alone:.2f} s, ratio {ratio:.2f} "
           f"(target <= 1.25); inside the coupled run: DEM {dem_in:.2f} s, exchange "
           f"{exch:.3f} s, mapping/forces {mapping:.2f} s; "

@@ -204,3 +204,21 @@ def test_particle_and_gas_feel_the_same_frame_gravity(cfddem_run):
     data = np.loadtxt(case / "postProcessing" / "frameMotion" / "0" / "frameMotion.dat")
     t, gy = data[:, 0], data[:, 8]
     assert np.allclose(gy, -G + A * w**2 * np.sin(w * t), atol=1e-9 * A * w**2 + 1e-9)
+
+
+def test_coarse_grained_parcel_settles_like_its_physical_particles(cfddem_run):
+    """A parcel of 2 x 60 um (8 particles) uses d_p = 60 um in the drag."""
+    cg, d = 2.0, 60e-6
+    case, _ = cfddem_run(CfdDemCase(
+        size=(2e-3, 80e-3, 2e-3), cells=(1, 40, 1), closed_bottom=True,
+        single=(1e-3, 75e-3, 1e-3), d=cg * d, coarse_graining=cg, dt_dem=5e-7,
+        coupling_interval=200, end_time=0.2, write_interval=0.2, floor=0.0,
+        lattice_spacing=0, dump_text_every=400000, neighbor_skin=2e-3))
+    row = read_text_dump(case / "particles_400000.txt")[0]
+    eps = 1 - math.pi / 6 * (cg * d) ** 3 / (2e-3) ** 3
+    w_phys = terminal_velocity(DRAG_LAWS["GidaspowErgunWenYu"], d, 2500, eps)
+    w_parcel = terminal_velocity(DRAG_LAWS["GidaspowErgunWenYu"], cg * d, 2500, eps)
+    U = read_internal_field(case / "0.2" / "U").reshape(-1, 3)
+    slip = U[int(row[2] / 2e-3), 1] - row[5]
+    assert slip == pytest.approx(w_phys, rel=0.005)
+    assert abs(slip - w_parcel) > 0.5 * w_phys  # not the terminal speed of a 120 um sphere

@@ -1,0 +1,101 @@
+"""Nothing lost: vibratedTwoPhaseEulerFoam restarted from its last written time continues the run
+as if it had not been interrupted (frame-motion phase, time-step state and fields restored).
+
+Continuous 0 -> 2t against 0 -> t, then restart t -> 2t (startFrom latestTime), on a generated
+reduced bed (tests/stability/base.toml, 8 x 16 cells, Gamma = 1.51 so that the frame phase
+matters).  Fields are written in ASCII with 17 digits for the comparison.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.foam
+
+BASE = Path(__file__).resolve().parents[1] / "stability" / "base.toml"
+T_HALF = 0.06   # s, restart time (0.3 periods: the frame is accelerating downwards)
+RTOL = 1e-6     # field difference / field range allowed after the restart
+
+
+def read_internal(path: Path) -> np.ndarray:
+    """internalField of an ASCII OpenFOAM field (uniform or nonuniform scalar/vector list)."""
+    text = path.read_text()
+    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
+    if m is None:
+        u = re.search(r"internalField\s+uniform\s+([^;]+);", text)
+        return np.array([float(x) for x in u.group(1).strip("() ").split()])
+    body = m.group(3).replace("(", " ").replace(")", " ")
+    return np.array(body.split(), dtype=float)
+
+
+def set_entry(dict_path: Path, key: str, value: str) -> None:
+    text, n = re.subn(rf"^{key}\s+[^;]*;", f"{key} {value};", dict_path.read_text(), flags=re.M)
+    assert n == 1, f"{key} not in {dict_path}"
+    dict_path.write_text(text)
+
+
+def frame_rows(case: Path) -> np.ndarray:
+    rows = []
+    for f in sorted((case / "postProcessing" / "frameMotion").glob("*/frameMotion.dat")):
+        rows += [[float(x) for x in ln.split()] for ln in f.read_text().splitlines()
+                 if ln.strip() and not ln.startswith("#")]
+    return np.array(rows)
+
+
+def test_restart_continues_like_the_uninterrupted_run(run_foam, tmp_path):
+    cont = tmp_path / "continuous"
+    run_foam(["vibrobed-case", "new", str(BASE), "-o", str(cont), "--set", "run.ranks=1",
+              "--set", "vibration.amplitude=0.015", "--set", "time.end_periods=0.6",
+              "--set", "time.write_periods=0.3"], cwd=tmp_path)
+    ctrl = cont / "system" / "controlDict"
+    set_entry(ctrl, "writeFormat", "ascii")
+    set_entry(ctrl, "writePrecision", "17")
+    split = tmp_path / "restarted"
+    shutil.copytree(cont, split)
+    run_foam("./Allrun", cwd=cont)
+
+    # first half, then a restart from the last written time
+    set_entry(split / "system" / "controlDict", "endTime", str(T_HALF))
+    run_foam("./Allrun", cwd=split)
+    assert (split / str(T_HALF)).is_dir() and not (split / "0.12").exists()
+    set_entry(split / "system" / "controlDict", "endTime", "0.12")
+    set_entry(split / "system" / "controlDict", "startFrom", "latestTime")
+    proc = run_foam(["vibratedTwoPhaseEulerFoam"], cwd=split, log="log.restart")
+    assert "Starting time loop" in proc.stdout and "\nEnd" in proc.stdout
+
+    # the same time steps after the restart (time-step state restored)
+    t_cont = [float(t) for t in re.findall(r"^Time = (\S+)$",
+                                           (cont / "log.vibratedTwoPhaseEulerFoam").read_text(), re.M)]
+    t_rest = [float(t) for t in re.findall(r"^Time = (\S+)$", proc.stdout, re.M)]
+    tail = [t for t in t_cont if t > T_HALF + 1e-12]
+    assert len(t_rest) == len(tail)
+    np.testing.assert_allclose(t_rest, tail, rtol=1e-9)
+    # the frame phase: displacement and g_eff at the restarted steps match the continuous run
+    fc, fr = frame_rows(cont), frame_rows(split)
+    fc = fc[fc[:, 0] > T_HALF + 1e-12]
+    fr = fr[fr[:, 0] > T_HALF + 1e-12]
+    np.testing.assert_allclose(fr[:, 1:], fc[:, 1:], rtol=1e-9, atol=1e-12)
+
+    # fields at the end agree to RTOL of their range
+    worst = {}
+    for field in ("alpha.particles", "U.air", "U.particles", "p", "p_rgh", "Theta.particles"):
+        a = read_internal(cont / "0.12" / field)
+        b = read_internal(split / "0.12" / field)
+        scale = max(np.ptp(a), np.abs(a).max() * 1e-12, 1e-30)
+        worst[field] = np.abs(a - b).max() / scale
+    print("restart: max |difference| / range:", worst)
+    assert max(worst.values()) <= RTOL, worst
+    # the bed monitor of the restart continues the same mass
+    ms = [float(ln.split()[5]) for ln in
+          (split / "postProcessing" / "bedMonitor" / str(T_HALF) / "bedMonitor.dat").read_text()
+          .splitlines() if ln.strip() and not ln.startswith("#")]
+    ms0 = [float(ln.split()[5]) for ln in
+           (cont / "postProcessing" / "bedMonitor" / "0" / "bedMonitor.dat").read_text()
+           .splitlines() if ln.strip() and not ln.startswith("#")]
+    assert ms[-1] == pytest.approx(ms0[-1], rel=1e-9)
