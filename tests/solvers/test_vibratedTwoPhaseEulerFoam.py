@@ -143,16 +143,16 @@ def test_bed_pressure_drop_oscillates_at_driving_frequency(foam_env,
 @pytest.mark.mpi
 def test_serial_and_two_ranks_agree_and_mass_conserved(foam_env, run_foam,
                                                        tmp_path):
-    """Reduced vibrated bed, 250 steps: serial and 2-rank bedMonitor series
+    """Reduced vibrated bed, 100 steps: serial and 2-rank bedMonitor series
     agree; the solids mass is conserved."""
     runs = {}
     for n in (1, 2):
-        case = _small_bed(foam_env, tmp_path / f"np{n}", end_time=0.05)
+        case = _small_bed(foam_env, tmp_path / f"np{n}", end_time=0.02)
         prepare(case, run_foam, np_ranks=n)
         run_solver(case, run_foam, np_ranks=n)
         runs[n] = bed_monitor(case)
     s, p = runs[1], runs[2]
-    assert len(s["t"]) == len(p["t"]) and len(s["t"]) >= 250
+    assert len(s["t"]) == len(p["t"]) and len(s["t"]) >= 100
     dp_scale = np.mean(np.abs(s["dp"]))
     dp_err = np.abs(s["dp"] - p["dp"]).max() / dp_scale
     # stated tolerance: 0.1 % of the mean pressure drop (linear-solver

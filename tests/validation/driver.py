@@ -1,0 +1,285 @@
+# vibroBed validation driver: expands tests/validation/scenes.toml into cases written by
+# `vibrobed-case new`, runs them (resumable, a few at a time, under nice) and collects every
+# run's wall time and `vibrobed analyse` summary into runs.json for report.py.
+# License: GPL-3.0-or-later
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import threading
+import time
+import tomllib
+from dataclasses import dataclass, field, asdict
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+SCENES = HERE / "scenes.toml"
+DONE = ".vibrobed-validate-done"
+ALL_SCENES = ("ladder", "ss125", "free", "frequency", "dem", "theory")
+_print_lock = threading.Lock()
+
+
+def say(msg: str) -> None:
+    with _print_lock:
+        print(msg, flush=True)
+
+
+@dataclass
+class Run:
+    """One case: its overrides, the scenes that use it and, once run, its results."""
+    name: str
+    kind: str                       # "tfm" | "dem"
+    overrides: dict[str, object]
+    scenes: list[str] = field(default_factory=list)
+    model: str = ""
+    cell_mm: float = 0.0
+    U_Umf: float = 0.0
+    frequency: float = 5.0
+    amplitude: float = 4.5e-3
+    end_periods: float = 0.0
+
+    def key(self) -> str:
+        text = json.dumps({"kind": self.kind, "overrides": self.overrides}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
+    """The runs the chosen scenes need (shared runs appear once, listing every scene)."""
+    spec = tomllib.loads(scenes_file.read_text())
+    prof = spec["profile"][profile]
+    common = dict(spec.get("common", {}))
+    runs: dict[str, Run] = {}
+    for sname in wanted:
+        if sname == "theory":
+            continue
+        scene = spec["scene"][sname]
+        if "tutorial" in scene:
+            r = Run(name="dem-tutorial", kind="dem",
+                    overrides={"tutorial": scene["tutorial"]}, model="CFD-DEM",
+                    cell_mm=4.0, U_Umf=1.39, frequency=5.0, amplitude=8e-3, end_periods=4.0)
+            runs.setdefault(r.name, r).scenes.append(sname)
+            continue
+        cells_sel = scene.get("cells", "reference")
+        cells = {"ladder": prof["cell_sizes"], "finest": [prof["cell_sizes"][-1]],
+                 "reference": [prof["reference_cell"]]}[cells_sel]
+        vary = scene.get("vary", {})
+        points: list[dict[str, object]] = [{}]
+        for k, vals in vary.items():
+            points = [dict(p, **{k: v}) for p in points for v in vals]
+        for model in scene["models"]:
+            for cell in cells:
+                for pt in points:
+                    ov = dict(common)
+                    ov.update(scene.get("set", {}))
+                    ov.update(pt)
+                    ov["friction.model"] = model
+                    ov["mesh.cell_size"] = f"{_fmt(cell)} mm"
+                    ov["time.end_periods"] = prof["end_periods"]
+                    ov["analysis.spin_up_periods"] = prof["spin_up_periods"]
+                    f = float(ov.get("vibration.frequency", 5.0))
+                    a = float(ov.get("vibration.amplitude", 4.5e-3))
+                    u = float(ov.get("flow.U_Umf", 1.4))
+                    name = (f"{model}_{_fmt(cell)}mm_U{_fmt(u)}_f{_fmt(f)}_A{_fmt(a * 1e3)}"
+                            f"_T{_fmt(prof['end_periods'])}")
+                    r = Run(name=name, kind="tfm", overrides=ov, model=model, cell_mm=cell,
+                            U_Umf=u, frequency=f, amplitude=a, end_periods=prof["end_periods"])
+                    runs.setdefault(name, r).scenes.append(sname)
+    # cheap, informative first: coarse before fine, DEM last (it takes both cores)
+    prio = {"ladder": 0, "ss125": 0, "free": 0, "frequency": 1, "dem": 2}
+    order = sorted(runs.values(), key=lambda r: (min(prio.get(s, 1) for s in r.scenes),
+                                                 -r.cell_mm, r.name))
+    return order
+
+
+_TIME_RE = re.compile(r"ExecutionTime\s*=\s*([0-9.eE+-]+)\s*s\s+ClockTime\s*=\s*([0-9.eE+-]+)\s*s")
+_SIMT_RE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$", re.M)
+
+
+def solver_times(log: Path) -> dict[str, float | None]:
+    """Last ExecutionTime / ClockTime and simulated time of an OpenFOAM solver log."""
+    out: dict[str, float | None] = {"cpu_s": None, "clock_s": None, "sim_time_s": None}
+    if not log.is_file():
+        return out
+    text = log.read_text(errors="replace")
+    m = _TIME_RE.findall(text)
+    if m:
+        out["cpu_s"], out["clock_s"] = float(m[-1][0]), float(m[-1][1])
+    t = _SIMT_RE.findall(text)
+    if t:
+        out["sim_time_s"] = float(t[-1])
+    return out
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    return env
+
+
+def prepare(run: Run, runs_dir: Path, scenes_file: Path) -> Path:
+    case = runs_dir / run.name
+    if run.kind == "dem":
+        src = (scenes_file.parent / str(run.overrides["tutorial"])).resolve()
+        if case.exists():
+            shutil.rmtree(case)
+        shutil.copytree(src, case)
+        return case
+    spec = tomllib.loads(scenes_file.read_text())
+    base = (scenes_file.parent / spec["base"]).resolve()
+    cmd = ["vibrobed-case", "new", str(base), "-o", str(case), "--force"]
+    for k, v in run.overrides.items():
+        cmd += ["--set", f"{k}={json.dumps(v)}"]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, env=_env())
+    return case
+
+
+def is_done(case: Path, run: Run) -> bool:
+    marker = case / DONE
+    if not marker.is_file():
+        return False
+    try:
+        return json.loads(marker.read_text()).get("key") == run.key()
+    except json.JSONDecodeError:
+        return False
+
+
+def execute(run: Run, runs_dir: Path, scenes_file: Path, nice: int) -> dict:
+    case = runs_dir / run.name
+    t0 = time.time()
+    if case.exists():
+        shutil.rmtree(case)            # interrupted or changed: start clean
+    case = prepare(run, runs_dir, scenes_file)
+    cmd = ["./Allrun"]
+    if nice:
+        cmd = ["nice", "-n", str(nice)] + cmd
+    with open(case / "validate.log", "w") as fh:
+        proc = subprocess.run(cmd, cwd=case, stdout=fh, stderr=subprocess.STDOUT, env=_env())
+    wall = time.time() - t0
+    logs = list(case.glob("log.*"))
+    fatal = any("FOAM FATAL" in p.read_text(errors="replace") for p in logs)
+    ok = proc.returncode == 0 and not fatal and (case / "analysis" / "summary.json").is_file()
+    rec = {"key": run.key(), "ok": ok, "returncode": proc.returncode, "fatal": fatal,
+           "allrun_wall_s": round(wall, 1), "finished": time.strftime("%Y-%m-%dT%H:%M:%S")}
+    if ok:
+        (case / DONE).write_text(json.dumps(rec, indent=1))
+    return rec
+
+
+def collect(run: Run, runs_dir: Path) -> dict:
+    """The record of one run for runs.json (reads files only)."""
+    case = runs_dir / run.name
+    rec = asdict(run)
+    rec["case"] = str(case)
+    rec["key"] = run.key()
+    rec["done"] = is_done(case, run)
+    solver_log = case / ("log.vibratedCfdDemFoam" if run.kind == "dem"
+                         else "log.vibratedTwoPhaseEulerFoam")
+    rec.update(solver_times(solver_log))
+    marker = case / DONE
+    if marker.is_file():
+        rec["allrun_wall_s"] = json.loads(marker.read_text()).get("allrun_wall_s")
+    meta = case / "vibrobed-case.json"
+    if meta.is_file():
+        res = json.loads(meta.read_text()).get("resolved", {})
+        rec["resolved"] = {k: res.get(k) for k in ("U", "Umf", "Umf_source", "Gamma",
+                                                   "f_r_star", "period", "cells", "max_deltaT")}
+    summ = case / "analysis" / "summary.json"
+    rec["summary"] = json.loads(summ.read_text()) if summ.is_file() else None
+    rec["analysis_dir"] = str(case / "analysis")
+    return rec
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="vibrobed-validate",
+        description="Run the paper's validation scenes (SPEC 3.4, 4, 5) and the error-against-"
+                    "run-time ladder, then write docs/reports/validation.md and "
+                    "error-vs-runtime.md. Resumable: finished runs are reused.")
+    ap.add_argument("--scenes", nargs="+", default=list(ALL_SCENES), choices=ALL_SCENES,
+                    help="scenes to run (default: all)")
+    ap.add_argument("--quick", action="store_true",
+                    help="reduced profile: 10/8/6 mm ladder, 15 periods (3 s), 5 spin-up")
+    ap.add_argument("--profile", choices=("quick", "full"), default=None,
+                    help="profile of scenes.toml (default: full, or quick with --quick)")
+    ap.add_argument("--jobs", type=int, default=2, help="TFM runs at a time (1 rank each)")
+    ap.add_argument("--nice", type=int, default=10, help="nice level of the runs (0 = off)")
+    ap.add_argument("--runs-dir", type=Path, default=None,
+                    help="where the cases live (default ~/.cache/vibrobed/validation/<profile>)")
+    ap.add_argument("--scenes-file", type=Path, default=SCENES)
+    ap.add_argument("--report-dir", type=Path, default=REPO / "docs" / "reports")
+    ap.add_argument("--list", action="store_true", help="list the runs and their state, run none")
+    ap.add_argument("--no-run", action="store_true", help="only (re)write the report")
+    ap.add_argument("--no-report", action="store_true", help="run, but do not write the report")
+    ap.add_argument("--deadline", type=float, default=None,
+                    help="start no new run after this many minutes (report what finished)")
+    args = ap.parse_args(argv)
+    profile = args.profile or ("quick" if args.quick else "full")
+    runs_dir = (args.runs_dir or Path.home() / ".cache" / "vibrobed" / "validation" / profile)
+    runs_dir = runs_dir.resolve()
+    runs_dir.mkdir(parents=True, exist_ok=True)
+    if shutil.which("vibrobed-case") is None or shutil.which("vibrobed") is None:
+        print("vibrobed-validate: vibrobed-case / vibrobed not on PATH: source etc/bashrc",
+              file=sys.stderr)
+        return 2
+    runs = expand(args.scenes_file, profile, args.scenes)
+    todo = [r for r in runs if not is_done(runs_dir / r.name, r)]
+    say(f"vibrobed-validate: profile {profile}, {len(runs)} runs "
+        f"({len(runs) - len(todo)} finished, {len(todo)} to run) in {runs_dir}")
+    if args.list:
+        for r in runs:
+            st = "done" if is_done(runs_dir / r.name, r) else "todo"
+            say(f"  {st:4s}  {r.name:50s}  {','.join(r.scenes)}")
+        return 0
+    t_start = time.time()
+    if not args.no_run and todo:
+        tfm = [r for r in todo if r.kind == "tfm"]
+        dem = [r for r in todo if r.kind == "dem"]
+        n = len(todo)
+        counter = iter(range(1, n + 1))
+
+        def job(r: Run) -> None:
+            if args.deadline and time.time() - t_start > args.deadline * 60:
+                say(f"[-/{n}] {r.name}: skipped (deadline)")
+                return
+            i = next(counter)
+            say(f"[{i}/{n}] {r.name}: start")
+            rec = execute(r, runs_dir, args.scenes_file, args.nice)
+            times = solver_times(runs_dir / r.name / ("log.vibratedCfdDemFoam" if r.kind == "dem"
+                                                      else "log.vibratedTwoPhaseEulerFoam"))
+            state = "done" if rec["ok"] else f"FAILED (rc {rec['returncode']}, see validate.log)"
+            say(f"[{i}/{n}] {r.name}: {state} in {rec['allrun_wall_s']:.0f} s "
+                f"(solver clock {times['clock_s']} s, cpu {times['cpu_s']} s)")
+
+        with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            list(pool.map(job, tfm))
+        for r in dem:                  # two ranks: alone
+            job(r)
+    records = [collect(r, runs_dir) for r in runs]
+    out = {"profile": profile,
+           "profile_settings": tomllib.loads(args.scenes_file.read_text())["profile"][profile],
+           "scenes": args.scenes, "runs_dir": str(runs_dir), "runs": records}
+    (runs_dir / "runs.json").write_text(json.dumps(out, indent=1))
+    say(f"vibrobed-validate: {sum(r['done'] for r in records)}/{len(records)} runs finished; "
+        f"records in {runs_dir / 'runs.json'}")
+    if args.no_report:
+        return 0
+    sys.path.insert(0, str(HERE))
+    import report  # noqa: E402  (tests/validation/report.py)
+    report.write(out, args.report_dir, runs_dir)
+    return 0 if all(r["done"] for r in records) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
