@@ -320,12 +320,36 @@ def _dem_case(scene: Scene, size: str):
     if scene.name == "dem-overlap":
         return CfdDemCase(size=(8.4e-3, 27.3e-3 * scale, 8.4e-3), cells=(4, 13 * scale, 4),
                           u_in=0.5, lattice_spacing=0.9e-3, bed_height=8.4e-3,
-                          void_fraction="divided", end_time=0.02 * scale, write_interval=1.0,
+                          void_fraction="divided", end_time=0.02 * scale,
+                          write_interval=0.02 * scale,
                           dt_dem=5e-6, coupling_interval=10,
                           frame={"amplitude": 2e-3, "frequency": 10})
     return CfdDemCase(size=(8.4e-3, 27.3e-3, 8.4e-3), cells=(4, 13, 4), u_in=8.0,
                       bed_height=8.4e-3, void_fraction="divided", end_time=0.03 * scale,
-                      write_interval=1.0, neighbor_skin=2e-3, extra_liggghts="unfix w3")
+                      write_interval=0.01 * scale, neighbor_skin=2e-3, extra_liggghts="unfix w3")
+
+
+def read_internal(path: Path) -> np.ndarray:
+    """internalField of an ASCII OpenFOAM field (uniform or nonuniform list) as a flat array."""
+    text = path.read_text(errors="replace")
+    m = re.search(r"internalField\s+nonuniform\s+List<\w+>\s*\d+\s*\((.*?)\)\s*;", text, re.S)
+    if m is None:
+        u = re.search(r"internalField\s+uniform\s+([^;]+);", text)
+        return np.array(u.group(1).strip("() ").split(), dtype=float)
+    return np.array(m.group(1).replace("(", " ").replace(")", " ").split(), dtype=float)
+
+
+def _written_void_fractions(case: Path) -> np.ndarray:
+    """Every voidfraction value written at t > 0 (NaN if a file holds a non-number)."""
+    vals = []
+    for f in case.glob("*/voidfraction"):
+        try:
+            if float(f.parent.name) <= 0:
+                continue
+            vals.append(read_internal(f))
+        except ValueError:
+            vals.append(np.array([np.nan]))
+    return np.concatenate(vals) if vals else np.array([])
 
 
 def _dem_atoms(case: Path) -> np.ndarray:
@@ -359,7 +383,7 @@ def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = 1,
     (case / "log.solver").write_text(log)
     times = np.array([float(t) for t in re.findall(r"^Time = (\S+)\s*$", log, re.M)])
     dts = np.diff(times) if times.size > 1 else np.array([spec.dt_dem * spec.coupling_interval])
-    eps_min = _floats(r"min\(voidfraction\) = (" + _NUM + ")", log)
+    eps_min = _written_void_fractions(case)
     lost = re.findall(r"\((\d+) in total, (\d+) remain\)", log)
     atoms = _dem_atoms(case)
     n0 = int(atoms[0]) if atoms.size else 0
@@ -391,7 +415,9 @@ def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = 1,
     if not (mass_err == 0):
         problems.append(f"particles not accounted for: {n0} at start, {remain} remain, "
                         f"{total} counted as lost")
-    if eps_min.size and (np.min(eps_min) <= 0 or np.max(eps_min) > 1 + 1e-12):
+    if not eps_min.size:
+        problems.append("no voidfraction written")
+    elif not np.all(np.isfinite(eps_min)) or np.min(eps_min) <= 0 or np.max(eps_min) > 1 + 1e-12:
         problems.append("void fraction outside (0, 1]")
     res.reason = "; ".join(problems) if problems else f"{total} particles left, {remain} remain"
     if not problems:

@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 SCENES = HERE / "scenes.toml"
 DONE = ".vibrobed-validate-done"
-ALL_SCENES = ("ladder", "ss125", "free", "frequency", "dem", "theory")
+ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "dem", "theory")
 _print_lock = threading.Lock()
 
 
@@ -73,7 +73,8 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
             continue
         cells_sel = scene.get("cells", "reference")
         cells = {"ladder": prof["cell_sizes"], "finest": [prof["cell_sizes"][-1]],
-                 "reference": [prof["reference_cell"]]}[cells_sel]
+                 "reference": [prof["reference_cell"]],
+                 "extra": prof.get("extra_cells", [])}[cells_sel]
         vary = scene.get("vary", {})
         points: list[dict[str, object]] = [{}]
         for k, vals in vary.items():
@@ -97,7 +98,7 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                             U_Umf=u, frequency=f, amplitude=a, end_periods=prof["end_periods"])
                     runs.setdefault(name, r).scenes.append(sname)
     # cheap, informative first: coarse before fine, DEM last (it takes both cores)
-    prio = {"ladder": 0, "ss125": 0, "free": 0, "frequency": 1, "dem": 2}
+    prio = {"ladder": 0, "ss125": 0, "free": 0, "frequency": 1, "fine": 2, "dem": 3}
     order = sorted(runs.values(), key=lambda r: (min(prio.get(s, 1) for s in r.scenes),
                                                  -r.cell_mm, r.name))
     return order
@@ -222,6 +223,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--list", action="store_true", help="list the runs and their state, run none")
     ap.add_argument("--no-run", action="store_true", help="only (re)write the report")
     ap.add_argument("--no-report", action="store_true", help="run, but do not write the report")
+    ap.add_argument("--no-tests", action="store_true",
+                    help="do not run the report's validation tests afterwards")
     ap.add_argument("--deadline", type=float, default=None,
                     help="start no new run after this many minutes (report what finished)")
     args = ap.parse_args(argv)
@@ -278,7 +281,15 @@ def main(argv: list[str] | None = None) -> int:
     sys.path.insert(0, str(HERE))
     import report  # noqa: E402  (tests/validation/report.py)
     report.write(out, args.report_dir, runs_dir)
-    return 0 if all(r["done"] for r in records) else 1
+    rc = 0 if all(r["done"] for r in records) else 1
+    if not args.no_tests:
+        # the report's invariants (tests/validation/test_validation_report.py)
+        env = dict(_env(), VIBROBED_VALIDATION_REPORT_DIR=str(Path(args.report_dir).resolve()))
+        t = subprocess.run([sys.executable, "-m", "pytest", "-q", "-m", "validation",
+                            "-p", "no:cacheprovider", str(HERE / "test_validation_report.py")],
+                           cwd=REPO, env=env)
+        rc = rc or t.returncode
+    return rc
 
 
 if __name__ == "__main__":

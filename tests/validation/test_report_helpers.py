@@ -1,0 +1,54 @@
+# vibroBed: the validation report's criterion and error helpers on synthetic summaries
+# (fast; part of the default test run). License: GPL-3.0-or-later
+import importlib.util
+import math
+from pathlib import Path
+
+import pytest
+
+_spec = importlib.util.spec_from_file_location(
+    "vibrobed_validation_report", Path(__file__).resolve().parent / "report.py")
+rep = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(rep)
+
+
+def summary(r2, r1, db=0.02, per_row=3.0, per_frame=6.0):
+    return {"correlation": {"r": {"2T": {"mean": r2, "sd": 0.01}, "1T": {"mean": r1, "sd": 0.01}}},
+            "bubbles": {"D_b": {"mean": db, "sd": 0.002, "count": 50},
+                        "u_b": {"mean": 0.3, "sd": 0.02, "count": 10},
+                        "lambda_H": {"mean": 0.05, "sd": 0.005, "count": 20},
+                        "lambda_V": {"mean": 0.06, "sd": 0.004, "count": 20},
+                        "bubbles_per_row": {"mean": per_row, "sd": 0.5, "count": 10},
+                        "bubbles_per_frame": {"mean": per_frame, "sd": 1.0, "count": 40},
+                        "tracks": 12}}
+
+
+def test_lattice_is_rows():
+    assert rep.verdict(rep.metrics(summary(0.8, 0.3))) == "rows"
+
+
+def test_high_r_at_both_lags_is_not_rows():
+    # SPEC 5: a pulsing bed repeats every period too: r(2T) alone is no proof
+    assert rep.verdict(rep.metrics(summary(0.95, 0.93))) == "no rows"
+
+
+def test_one_bubble_per_row_is_not_rows():
+    assert rep.verdict(rep.metrics(summary(0.8, 0.3, per_row=1.0))) == "no rows"
+
+
+def test_no_bubbles():
+    assert rep.verdict(rep.metrics(summary(0.99, 0.99, db=None, per_frame=0.0))) == "no bubbles"
+
+
+def test_error_against_experiment():
+    m = rep.metrics(summary(0.7, 0.3, db=0.024))
+    e, parts = rep.error_vs(m, rep.EXPERIMENT)
+    assert parts["D_b"] == pytest.approx(0.2)
+    assert parts["r2T"] == pytest.approx(0.0)
+    assert e == pytest.approx((0.2 + abs(0.3 - 0.31) / 0.31 + abs(0.06 - 0.062) / 0.062) / 4)
+
+
+def test_missing_quantity_counts_full_error():
+    m = rep.metrics(summary(0.5, 0.5, db=None))
+    assert rep.rel_err(m["D_b"], 0.02) == 1.0
+    assert math.isnan(rep.rel_err(0.1, None))
