@@ -213,9 +213,9 @@ def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> Non
         if name not in known:
             problems.append(f"friction.coefficients.{name}: unknown coefficient of "
                             f"{fr['model']} (known: {', '.join(known) or 'none'})")
-        elif isinstance(val, bool) or not isinstance(val, (int, float, str)):
+        elif isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
             problems.append(f"friction.coefficients.{name}: expected a number, "
-                            f"got {type(val).__name__}")
+                            f"got {type(val).__name__} ({val!r})")
     osc = v.get("inlet_oscillation")
     if osc is not None:
         mean = osc["mean"] if osc["mean"] is not None else flow["U_Umf"]

@@ -39,6 +39,8 @@ def problems_of(raw: dict, overrides: list[str] | None = None) -> list[str]:
     ({"vibration": {"frequency": True}}, "vibration.frequency", "boolean"),
     ({"friction": {"model": "Gidaspow"}}, "friction.model", "must be one of"),
     ({"friction": {"coefficients": {"Fr": 0.05}}}, "friction.coefficients.Fr", "unknown coeff"),
+    ({"friction": {"coefficients": {"phi": "steep"}}}, "friction.coefficients.phi",
+     "expected a number"),
     ({"flow": {"Umf": "guess"}}, "flow.Umf", "wen-yu"),
     ({"flow": {"Umf": -0.05}}, "flow.Umf", "> 0"),
     ({"bed": {"h0": 0.5}}, "bed.h0", "lower than"),

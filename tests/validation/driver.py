@@ -71,14 +71,24 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                     cell_mm=4.0, U_Umf=1.39, frequency=5.0, amplitude=8e-3, end_periods=4.0)
             runs.setdefault(r.name, r).scenes.append(sname)
             continue
-        cells_sel = scene.get("cells", "reference")
-        cells = {"ladder": prof["cell_sizes"], "finest": [prof["cell_sizes"][-1]],
-                 "reference": [prof["reference_cell"]],
-                 "extra": prof.get("extra_cells", [])}[cells_sel]
+        sel = scene.get("cells", "reference")
+        named = {"ladder": prof["cell_sizes"], "finest": [prof["cell_sizes"][-1]],
+                 "reference": [prof["reference_cell"]], "extra": prof.get("extra_cells", []),
+                 "frequency": [prof.get("frequency_cell", prof["reference_cell"])]}
+        cells: list[float] = []
+        for item in (sel if isinstance(sel, list) else [sel]):
+            for c in (named[item] if isinstance(item, str) else [float(item)]):
+                if c not in cells:
+                    cells.append(c)
         vary = scene.get("vary", {})
         points: list[dict[str, object]] = [{}]
         for k, vals in vary.items():
+            if isinstance(vals, str) and vals.startswith("profile:"):
+                vals = prof[vals.split(":", 1)[1]]
             points = [dict(p, **{k: v}) for p in points for v in vals]
+        periods = scene.get("end_periods", prof["end_periods"])
+        if isinstance(periods, str) and periods.startswith("profile:"):
+            periods = prof[periods.split(":", 1)[1]]
         for model in scene["models"]:
             for cell in cells:
                 for pt in points:
@@ -87,20 +97,29 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                     ov.update(pt)
                     ov["friction.model"] = model
                     ov["mesh.cell_size"] = f"{_fmt(cell)} mm"
-                    ov["time.end_periods"] = prof["end_periods"]
+                    ov["time.end_periods"] = periods
                     ov["analysis.spin_up_periods"] = prof["spin_up_periods"]
                     f = float(ov.get("vibration.frequency", 5.0))
                     a = float(ov.get("vibration.amplitude", 4.5e-3))
                     u = float(ov.get("flow.U_Umf", 1.4))
                     name = (f"{model}_{_fmt(cell)}mm_U{_fmt(u)}_f{_fmt(f)}_A{_fmt(a * 1e3)}"
-                            f"_T{_fmt(prof['end_periods'])}")
+                            f"_T{_fmt(periods)}")
                     r = Run(name=name, kind="tfm", overrides=ov, model=model, cell_mm=cell,
-                            U_Umf=u, frequency=f, amplitude=a, end_periods=prof["end_periods"])
+                            U_Umf=u, frequency=f, amplitude=a, end_periods=periods)
                     runs.setdefault(name, r).scenes.append(sname)
     # cheap, informative first: coarse before fine, DEM last (it takes both cores)
-    prio = {"ladder": 0, "ss125": 0, "free": 0, "frequency": 1, "fine": 2, "dem": 3}
-    order = sorted(runs.values(), key=lambda r: (min(prio.get(s, 1) for s in r.scenes),
-                                                 -r.cell_mm, r.name))
+    coarsest_extra = max(prof.get("extra_cells", []) or [0.0])
+
+    def prio(r: Run) -> int:
+        if r.kind == "dem":
+            return 4                   # two ranks for ~10 min: last
+        if r.cell_mm > coarsest_extra and any(s in ("ladder", "ss125", "free") for s in r.scenes):
+            return 0
+        return 1 if r.cell_mm > coarsest_extra else 3
+
+    rank = {"ladder": 0, "fine": 0, "free": 1, "frequency": 2, "ss125": 3}
+    order = sorted(runs.values(), key=lambda r: (prio(r), -r.cell_mm,
+                                                 min(rank.get(s, 4) for s in r.scenes), r.name))
     return order
 
 
@@ -196,6 +215,14 @@ def collect(run: Run, runs_dir: Path) -> dict:
         res = json.loads(meta.read_text()).get("resolved", {})
         rec["resolved"] = {k: res.get(k) for k in ("U", "Umf", "Umf_source", "Gamma",
                                                    "f_r_star", "period", "cells", "max_deltaT")}
+    # provenance: a hash of the generated dictionaries (a template change shows as a new hash)
+    h = hashlib.sha256()
+    for sub in ("system", "constant", "0.orig"):
+        for f in sorted((case / sub).glob("*")) if (case / sub).is_dir() else []:
+            if f.is_file():
+                h.update(f.name.encode())
+                h.update(f.read_bytes())
+    rec["case_hash"] = h.hexdigest()[:16]
     summ = case / "analysis" / "summary.json"
     rec["summary"] = json.loads(summ.read_text()) if summ.is_file() else None
     rec["analysis_dir"] = str(case / "analysis")
@@ -247,8 +274,6 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     t_start = time.time()
     if not args.no_run and todo:
-        tfm = [r for r in todo if r.kind == "tfm"]
-        dem = [r for r in todo if r.kind == "dem"]
         n = len(todo)
         counter = iter(range(1, n + 1))
 
@@ -265,10 +290,17 @@ def main(argv: list[str] | None = None) -> int:
             say(f"[{i}/{n}] {r.name}: {state} in {rec['allrun_wall_s']:.0f} s "
                 f"(solver clock {times['clock_s']} s, cpu {times['cpu_s']} s)")
 
-        with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            list(pool.map(job, tfm))
-        for r in dem:                  # two ranks: alone
-            job(r)
+        # in order; a DEM run (two ranks) waits for the TFM runs before it and runs alone
+        segment: list[Run] = []
+        for r in todo + [None]:
+            if r is None or r.kind == "dem":
+                with cf.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+                    list(pool.map(job, segment))
+                segment = []
+                if r is not None:
+                    job(r)
+            else:
+                segment.append(r)
     records = [collect(r, runs_dir) for r in runs]
     out = {"profile": profile,
            "profile_settings": tomllib.loads(args.scenes_file.read_text())["profile"][profile],

@@ -61,6 +61,10 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
         if k + "_n" in m:
             m[k + "_n"] = d.get("count")
     m["per_frame"] = b.get("bubbles_per_frame", {}).get("mean")
+    for sens in summary.get("sensitivity", []) or []:       # D_b at the other thresholds
+        thr = sens.get("gas_threshold")
+        if thr is not None:
+            m[f"D_b_at_{thr:g}"] = (sens.get("D_b") or {}).get("mean")
     m["tracks"] = b.get("tracks")
     return m
 
@@ -153,18 +157,33 @@ def run_label(r: dict) -> str:
 
 
 # ----------------------------------------------------------------------------- figures
-def fig_frequency(runs: list[dict], th: dict, path: Path) -> dict | None:
-    pts = sorted((r for r in runs if "frequency" in r["scenes"] and r["done"]),
-                 key=lambda r: r["frequency"])
+def _sweep(pts: list[dict]) -> dict:
+    valid = [(r["frequency"], r["m"]["r2T"]) for r in pts if r["m"]["r2T"] is not None]
+    peak = max(valid, key=lambda t: t[1]) if valid else (None, None)
+    return {"cell_mm": pts[0]["cell_mm"], "frequencies": [r["frequency"] for r in pts],
+            "r2T": [r["m"]["r2T"] for r in pts], "r1T": [r["m"]["r1T"] for r in pts],
+            "verdicts": [r["verdict"] for r in pts],
+            "peak_frequency": peak[0], "peak_r2T": peak[1]}
+
+
+def fig_frequency(runs: list[dict], th: dict, path: Path, primary_cell: float) -> dict | None:
+    """r(2T), r(T) against f, one series per cell size; the primary sweep is the finest."""
+    pts = list(runs)
     if not pts:
         return None
-    f = [r["frequency"] for r in pts]
-    ms = [r["m"] for r in pts]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for key, lab, mk in (("r2T", "r(2T)", "o-"), ("r1T", "r(T)", "s--")):
-        y = [m[key] if m[key] is not None else math.nan for m in ms]
-        e = [m[key + "_sd"] or 0.0 for m in ms]
-        ax.errorbar(f, y, yerr=e, fmt=mk, capsize=3, label=lab)
+    cells = sorted({r["cell_mm"] for r in pts})
+    sweeps = {c: _sweep(sorted((r for r in pts if r["cell_mm"] == c),
+                               key=lambda r: r["frequency"])) for c in cells}
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for n, c in enumerate(cells):
+        sw = sweeps[c]
+        rs = sorted((r for r in pts if r["cell_mm"] == c), key=lambda r: r["frequency"])
+        col = f"C{n}"
+        for key, lab, mk in (("r2T", "r(2T)", "o-"), ("r1T", "r(T)", "s--")):
+            y = [r["m"][key] if r["m"][key] is not None else math.nan for r in rs]
+            e = [r["m"][key + "_sd"] or 0.0 for r in rs]
+            ax.errorbar(sw["frequencies"], y, yerr=e, fmt=mk, color=col, capsize=3,
+                        label=f"{lab}, {c:g} mm")
     ax.axvline(5.0, color="k", lw=0.8, ls=":", label="paper optimum 5 Hz")
     frs = th.get("values", {}).get("f_r_star_bed")
     frc = th.get("values", {}).get("f_rc_star")
@@ -174,34 +193,34 @@ def fig_frequency(runs: list[dict], th: dict, path: Path) -> dict | None:
         ax.axvline(frc, color="tab:green", lw=0.8, ls="-.", label=f"f_r,c* Eq. 2 {frc:.2f} Hz")
     ax.set_xlabel("vibration frequency f [Hz]")
     ax.set_ylabel("correlation coefficient")
-    ax.set_title(f"frequency sweep (GuoBoyce, {pts[0]['cell_mm']:g} mm, A = 4.5 mm)")
+    ax.set_title("frequency sweep (GuoBoyce, A = 4.5 mm, U/Umf 1.37)")
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    valid = [(r["frequency"], r["m"]["r2T"]) for r in pts if r["m"]["r2T"] is not None]
-    peak = max(valid, key=lambda t: t[1]) if valid else (None, None)
-    return {"frequencies": f, "r2T": [m["r2T"] for m in ms], "r1T": [m["r1T"] for m in ms],
-            "peak_frequency": peak[0], "peak_r2T": peak[1], "f_r_star_bed": frs,
-            "f_rc_star": frc, "cell_mm": pts[0]["cell_mm"]}
+    main = sweeps.get(primary_cell) or sweeps[cells[0]]
+    out = dict(main)
+    out.update({"f_r_star_bed": frs, "f_rc_star": frc,
+                "other_cells": {f"{c:g}": sw for c, sw in sweeps.items() if sw is not main}})
+    return out
 
 
-def fig_fig4b(free: dict | None, vib: dict | None, path: Path) -> None:
-    fig, ax = plt.subplots(figsize=(5, 3.6))
+def fig_fig4b(pairs: list[tuple[dict, dict]], path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 3.8))
     labels, r2, r1 = [], [], []
-    for lab, r in (("free bubbling", free), ("vibrated 5 Hz, 4.5 mm", vib)):
-        if r is None:
-            continue
-        labels.append(lab)
-        r2.append(r["m"]["r2T"] or 0.0)
-        r1.append(r["m"]["r1T"] or 0.0)
+    for free, vib in pairs:
+        for lab, r in (("free", free), ("vibrated", vib)):
+            labels.append(f"{lab}\n{r['cell_mm']:g} mm")
+            r2.append(r["m"]["r2T"] or 0.0)
+            r1.append(r["m"]["r1T"] or 0.0)
     x = range(len(labels))
     ax.bar([i - 0.2 for i in x], r2, 0.4, label="r(2T)")
     ax.bar([i + 0.2 for i in x], r1, 0.4, label="r(T)")
-    ax.set_xticks(list(x), labels)
+    ax.set_xticks(list(x), labels, fontsize=8)
     ax.set_ylabel("correlation coefficient")
-    ax.set_title("free bubbling vs vibration (paper Fig. 4B)")
-    ax.legend(fontsize=8)
+    ax.set_title("free bubbling vs vibration 5 Hz, 4.5 mm (paper Fig. 4B)")
+    ax.set_ylim(min(0.0, *r2, *r1), 1.2)
+    ax.legend(fontsize=8, loc="upper center", ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -257,9 +276,15 @@ def fig_error(ladder: list[dict], th_pt: dict | None, dem: dict | None, path: Pa
     axs[1].set_xlabel("solver wall-clock time [s]")
     axs[1].set_ylabel("mean relative difference vs finest run")
     axs[1].set_title("difference vs the finest run of the model")
+    times = [r["clock_s"] for r in ladder if r.get("clock_s")]
+    times += [th_pt["wall_s"]] if th_pt else []
+    times += [dem["clock_s"]] if dem and dem.get("clock_s") else []
     for a in axs:
+        if times:
+            a.set_xlim(min(times) / 2, max(times) * 2)
         a.grid(True, which="both", alpha=0.3)
-        a.legend(fontsize=7)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -309,29 +334,41 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                 return r
         return None
 
-    def finest_done(model, U=1.37):
-        """the run at the ladder's finest cell, else the finest one that finished"""
-        r = find(model, finest_cell, U=U)
-        if r:
-            return r
-        cands = [find(model, c, U=U) for c in sorted(ps["cell_sizes"])]
-        return next((c for c in cands if c), None)
-
-    model_rows = [x for x in (finest_done("SchaefferAlphaMax"),
-                              finest_done("SrivastavaSundaresan", U=1.25),
-                              finest_done("SrivastavaSundaresan"),
-                              finest_done("GuoBoyce")) if x]
-    model_rows += [find("GuoBoyce", c) for c in ps.get("extra_cells", []) if find("GuoBoyce", c)]
-    free = find("GuoBoyce", ref_cell, A=0.0)
-    vib = find("GuoBoyce", ref_cell)
+    # SPEC 3.4 table: every model at the ladder's finest cell and at each finer extra cell
+    table_cells = sorted({finest_cell, *ps.get("extra_cells", [])}, reverse=True)
+    specs = (("SchaefferAlphaMax", 1.37), ("SrivastavaSundaresan", 1.25),
+             ("SrivastavaSundaresan", 1.37), ("GuoBoyce", 1.37))
+    model_rows = [x for c in table_cells for x in (find(mo, c, U=u) for mo, u in specs) if x]
+    if not model_rows:          # nothing at the finest sizes yet: the finest that finished
+        for mo, u in specs:
+            x = next((find(mo, c, U=u) for c in sorted(ps["cell_sizes"]) if find(mo, c, U=u)),
+                     None)
+            if x:
+                model_rows.append(x)
+    common = [c for c in sorted(table_cells) if all(find(mo, c) for mo, u in specs if u == 1.37)]
+    fig_cell = common[0] if common else (model_rows[0]["cell_mm"] if model_rows else None)
+    fig_rows = [r for r in model_rows if r["cell_mm"] == fig_cell]
+    pairs = []
+    for c in sorted({r["cell_mm"] for r in done if "free" in r["scenes"]}):
+        fr, vb = find("GuoBoyce", c, A=0.0), find("GuoBoyce", c)
+        if fr and vb:
+            pairs.append((fr, vb))
+    free, vib = pairs[0] if pairs else (None, None)     # the finest pair
     figs = {}
-    if model_rows:
-        fig_models(model_rows, figdir / "validation-models.png")
+    if fig_rows:
+        fig_models(fig_rows, figdir / "validation-models.png")
         figs["models"] = "figures/validation-models.png"
-    if free and vib:
-        fig_fig4b(free, vib, figdir / "validation-fig4b.png")
+    if pairs:
+        fig_fig4b(pairs, figdir / "validation-fig4b.png")
         figs["fig4b"] = "figures/validation-fig4b.png"
-    freq = fig_frequency(done, th, figdir / "validation-frequency.png")
+    # the sweep: its own runs plus the 5 Hz GuoBoyce run (ladder / fine) at the same cell sizes
+    freq_runs = [r for r in done if "frequency" in r["scenes"]]
+    for c in sorted({r["cell_mm"] for r in freq_runs}):
+        five = find("GuoBoyce", c)
+        if five and five not in freq_runs:
+            freq_runs.append(five)
+    fcell = ps.get("frequency_cell", ref_cell)
+    freq = fig_frequency(freq_runs, th, figdir / "validation-frequency.png", fcell)
     if freq:
         figs["frequency"] = "figures/validation-frequency.png"
     for r in model_rows + [x for x in (free, dem) if x]:
@@ -374,8 +411,9 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
           ""]
     L += ["## 1. Frictional models at the SPEC §3.4 conditions (paper Fig. 6)", "",
           "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm | "
-          "bubbles/row | bubbles/frame | verdict | paper (Fig. 6) | wall s |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | verdict | "
+          "paper (Fig. 6) | wall s |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in model_rows:
         m = r["m"]
         dr = (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) else None
@@ -385,40 +423,50 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                  f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} (n={m['D_b_n'] or 0}) | "
                  f"{_f(m['u_b'], 1, 2, m['u_b_sd'])} | {_f(m['lambda_H'], 1e3, 1)} | "
                  f"{_f(m['lambda_V'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
-                 f"{_f(m['per_frame'], 1, 1)} | **{r['verdict']}** | {paper} | "
+                 f"{_f(m['per_frame'], 1, 1)} | {_f(m.get('D_b_at_0.7'), 1e3, 1)} / "
+                 f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | **{r['verdict']}** | {paper} | "
                  f"{_f(r['clock_s'], 1, 0)} |")
     L += ["| experiment, Table 1 row 2 | ≈0.6–0.8 | - | - | 20 ± 3 | 0.31 ± 0.04 | - | ≈62 | - | "
-          "- | rows | | |", ""]
+          "- | - | rows | | |", ""]
     if "models" in figs:
         L += [f"![models]({figs['models']})", ""]
     for r in model_rows:
         if r.get("snapshot_figure"):
             L += [f"Snapshots {run_label(r)}: ![snap]({r['snapshot_figure']})", ""]
     L += ["## 2. Free bubbling vs vibration (paper Fig. 4B)", ""]
-    if free and vib:
-        rf, rv = free["m"]["r2T"], vib["m"]["r2T"]
+    for fr, vb in pairs:
+        rf, rv = fr["m"]["r2T"], vb["m"]["r2T"]
         ratio = (rv / rf) if (rf and rv and rf > 0) else None
-        L += [f"GuoBoyce, {ref_cell:g} mm, U/Umf 1.37: vibrated r(2T) = {_f(rv, sd=vib['m']['r2T_sd'])}, "
-              f"r(T) = {_f(vib['m']['r1T'])}; free bubbling r(2T) = {_f(rf, sd=free['m']['r2T_sd'])}, "
-              f"r(T) = {_f(free['m']['r1T'])}; ratio vibrated/free = {_f(ratio)} "
-              f"(paper: ≈ 10). D_b free {_f(free['m']['D_b'], 1e3, 1)} mm, vibrated "
-              f"{_f(vib['m']['D_b'], 1e3, 1)} mm; verdicts free **{free['verdict']}**, vibrated "
-              f"**{vib['verdict']}**.", ""]
-        if "fig4b" in figs:
-            L += [f"![fig4b]({figs['fig4b']})", ""]
+        L += [f"GuoBoyce, {fr['cell_mm']:g} mm, U/Umf 1.37: vibrated r(2T) = "
+              f"{_f(rv, sd=vb['m']['r2T_sd'])}, r(T) = {_f(vb['m']['r1T'])}; free bubbling r(2T) = "
+              f"{_f(rf, sd=fr['m']['r2T_sd'])}, r(T) = {_f(fr['m']['r1T'])}; ratio vibrated/free = "
+              f"{_f(ratio)} (paper: ≈ 10). D_b free {_f(fr['m']['D_b'], 1e3, 1)} mm, vibrated "
+              f"{_f(vb['m']['D_b'], 1e3, 1)} mm; bubbles/frame free {_f(fr['m']['per_frame'], 1, 1)}, "
+              f"vibrated {_f(vb['m']['per_frame'], 1, 1)}; verdicts free **{fr['verdict']}**, "
+              f"vibrated **{vb['verdict']}**.", ""]
+    if pairs:
+        L += [f"![fig4b]({figs['fig4b']})", ""]
         if free.get("snapshot_figure"):
-            L += [f"Snapshots, free bubbling: ![snap]({free['snapshot_figure']})", ""]
+            L += [f"Snapshots, free bubbling {free['cell_mm']:g} mm: "
+                  f"![snap]({free['snapshot_figure']})", ""]
     else:
         L += ["(free-bubbling or vibrated run missing)", ""]
     L += ["## 3. Frequency sweep (paper Fig. 3A)", ""]
     if freq:
-        L += ["| f Hz | r(2T) | r(T) | verdict | D_b mm | wall s |", "|---|---|---|---|---|---|"]
-        for r in sorted((r for r in done if "frequency" in r["scenes"]),
-                        key=lambda r: r["frequency"]):
-            L.append(f"| {r['frequency']:g} | {_f(r['m']['r2T'], sd=r['m']['r2T_sd'])} | "
+        L += ["| f Hz | periods | r(2T) | r(T) | verdict | D_b mm | bubbles/frame | wall s |",
+              "|---|---|---|---|---|---|---|---|"]
+        for r in sorted(freq_runs,
+                        key=lambda r: (-r["cell_mm"], r["frequency"])):
+            L.append(f"| {r['frequency']:g} ({r['cell_mm']:g} mm) | {r['end_periods']:g} | "
+                     f"{_f(r['m']['r2T'], sd=r['m']['r2T_sd'])} | "
                      f"{_f(r['m']['r1T'])} | {r['verdict']} | {_f(r['m']['D_b'], 1e3, 1)} | "
+                     f"{_f(r['m']['per_frame'], 1, 1)} | "
                      f"{_f(r['clock_s'], 1, 0)} |")
-        L += ["", f"Peak of r(2T): **{freq['peak_frequency']} Hz** (r = {_f(freq['peak_r2T'])}) "
+        for c, sw in freq["other_cells"].items():
+            L += ["", f"At {c} mm: peak of r(2T) at {sw['peak_frequency']} Hz "
+                  f"(r = {_f(sw['peak_r2T'])}); verdicts {', '.join(sw['verdicts'])}."]
+        L += ["", f"Primary sweep ({freq['cell_mm']:g} mm): peak of r(2T) at "
+              f"**{freq['peak_frequency']} Hz** (r = {_f(freq['peak_r2T'])}) "
               f"on a {len(freq['frequencies'])}-point grid; paper optimum 5 Hz; analytical f_r* "
               f"(Eq. 1, h0 = 0.1 m) = {_f(freq['f_r_star_bed'])} Hz, f_r,c* (Eq. 2, h_1,c = 44 mm) "
               f"= {_f(freq['f_rc_star'])} Hz.", ""]
@@ -589,5 +637,15 @@ def _recommendation(ladder: list[dict], ps: dict) -> list[str]:
                  "Extrapolated: " + ", ".join(
                      f"{c:g} mm ≈ {cost[cs[0]] * (cs[0] / c) ** p:.0f} s per simulated second"
                      for c in (4.0, 3.0, 2.0)) + " (a 20-period = 4 s run costs 4× that).")
+    R += ["", "| model | cells that bubbled (D_b found) | coarsest cell with E_fine < 20 % | "
+          "verdict at the finest cell |", "|---|---|---|---|"]
+    for model in sorted({r["model"] for r in ladder}):
+        rs = sorted((r for r in ladder if r["model"] == model), key=lambda r: -r["cell_mm"])
+        bub = [f"{r['cell_mm']:g}" for r in rs if r["m"]["D_b"] is not None]
+        ok = [r for r in rs if r.get("err_fine") is not None and r["err_fine"] < 0.2
+              and r["cell_mm"] != r["finest_cell_mm"]]
+        R.append(f"| {model} | {', '.join(bub) or 'none'} | "
+                 f"{(str(ok[0]['cell_mm']) + ' mm') if ok else '-'} | {rs[-1]['verdict']} "
+                 f"({rs[-1]['cell_mm']:g} mm) |")
     R.append("")
     return R

@@ -1,6 +1,7 @@
 # vibroBed: the validation report's criterion and error helpers on synthetic summaries
 # (fast; part of the default test run). License: GPL-3.0-or-later
 import importlib.util
+import sys
 import math
 from pathlib import Path
 
@@ -9,6 +10,7 @@ import pytest
 _spec = importlib.util.spec_from_file_location(
     "vibrobed_validation_report", Path(__file__).resolve().parent / "report.py")
 rep = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = rep
 _spec.loader.exec_module(rep)
 
 

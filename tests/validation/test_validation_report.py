@@ -3,6 +3,7 @@
 # (pytest -m validation tests/validation); VIBROBED_VALIDATION_REPORT_DIR points elsewhere.
 # License: GPL-3.0-or-later
 import importlib.util
+import sys
 import json
 import math
 import os
@@ -16,6 +17,7 @@ REPORT_DIR = Path(os.environ.get("VIBROBED_VALIDATION_REPORT_DIR",
                                  HERE.parent.parent / "docs" / "reports"))
 _spec = importlib.util.spec_from_file_location("vibrobed_validation_report", HERE / "report.py")
 rep = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = rep
 _spec.loader.exec_module(rep)
 
 pytestmark = pytest.mark.validation

@@ -30,7 +30,10 @@ Foam::functionObjects::bedMonitor::bedMonitor
 )
 :
     fvMeshFunctionObject(name, runTime, dict),
-    writeFile(mesh_, name, typeName, dict),   // postProcessing/<name>/<t0>/bedMonitor.dat
+    // The file is opened at the first write, not here: utilities that only
+    // construct the function objects (decomposePar, setFields) must not
+    // leave an empty bedMonitor.dat that pushes the run's data to _0.dat
+    writeFile(mesh_, name, typeName, false),  // postProcessing/<name>/<t0>/bedMonitor.dat
     bottomPatchi_(-1),
     topPatchi_(-1),
     pName_("p"),
@@ -42,11 +45,6 @@ Foam::functionObjects::bedMonitor::bedMonitor
     direction_(0, 1, 0)
 {
     read(dict);
-
-    if (Pstream::master())
-    {
-        writeFileHeader(file());
-    }
 }
 
 
@@ -54,6 +52,8 @@ bool Foam::functionObjects::bedMonitor::read(const dictionary& dict)
 {
     fvMeshFunctionObject::read(dict);
     writeFile::read(dict);
+    // constructed with writeToFile = false (lazy file): the user's default is on
+    writeToFile_ = Pstream::master() && dict.getOrDefault("writeToFile", true);
 
     const polyBoundaryMesh& pbm = mesh_.boundaryMesh();
 
@@ -233,9 +233,14 @@ bool Foam::functionObjects::bedMonitor::write()
         << " kg, hInventory = " << hInventory << " m, hThreshold = "
         << hThreshold << " m" << endl;
 
-    if (Pstream::master())
+    if (writeToFile_)
     {
-        OFstream& os = file();
+        if (!filePtr_.valid())
+        {
+            filePtr_ = createFile(fileName_);
+            writeFileHeader(*filePtr_);
+        }
+        OFstream& os = *filePtr_;
         os.precision(12);
         writeCurrentTime(os);
         os  << tab << pBottom << tab << pTop << tab << pBottom - pTop

@@ -1,0 +1,65 @@
+# vibroBed: the validation driver's scene expansion and resume logic (fast, no solver runs).
+# License: GPL-3.0-or-later
+import importlib.util
+import sys
+import json
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+_spec = importlib.util.spec_from_file_location("vibrobed_validation_driver", HERE / "driver.py")
+drv = importlib.util.module_from_spec(_spec)
+sys.modules[_spec.name] = drv
+_spec.loader.exec_module(drv)
+
+
+def test_quick_ladder_has_three_cells_per_model():
+    runs = drv.expand(drv.SCENES, "quick", ["ladder"])
+    by_model = {}
+    for r in runs:
+        by_model.setdefault(r.model, set()).add(r.cell_mm)
+    assert set(by_model) == {"SchaefferAlphaMax", "SrivastavaSundaresan", "GuoBoyce"}
+    assert all(len(c) >= 3 for c in by_model.values())
+    assert all(r.U_Umf == 1.37 and r.overrides["run.ranks"] == 1 for r in runs)
+
+
+def test_shared_runs_appear_once():
+    runs = drv.expand(drv.SCENES, "quick", ["ladder", "frequency", "free", "ss125", "fine", "dem"])
+    names = [r.name for r in runs]
+    assert len(names) == len(set(names))
+    # the sweep's 5 Hz point is the fine rung's GuoBoyce run (quick: frequency_cell 4 mm)
+    five = [r for r in runs if r.model == "GuoBoyce" and r.frequency == 5.0 and r.amplitude > 0
+            and r.cell_mm == 4.0]
+    assert len(five) == 1 and set(five[0].scenes) == {"fine", "frequency"}
+    sweep = sorted(r.frequency for r in runs if "frequency" in r.scenes)
+    assert sweep[0] < 5.0 < sweep[-1]
+    free = [r for r in runs if r.amplitude == 0.0]
+    assert free and all("free" in r.scenes for r in free)
+    assert runs[-1].kind == "dem"            # the two-rank run goes last
+    ss = [r for r in runs if "ss125" in r.scenes]
+    assert ss and all(r.U_Umf == 1.25 and r.model == "SrivastavaSundaresan" for r in ss)
+
+
+def test_full_profile_is_finer_and_longer():
+    q = drv.expand(drv.SCENES, "quick", ["ladder"])
+    f = drv.expand(drv.SCENES, "full", ["ladder"])
+    assert min(r.cell_mm for r in f) < min(r.cell_mm for r in q)
+    assert f[0].end_periods > q[0].end_periods
+
+
+def test_done_marker_needs_matching_key(tmp_path):
+    run = drv.expand(drv.SCENES, "quick", ["ladder"])[0]
+    case = tmp_path / run.name
+    case.mkdir()
+    assert not drv.is_done(case, run)
+    (case / drv.DONE).write_text(json.dumps({"key": run.key()}))
+    assert drv.is_done(case, run)
+    (case / drv.DONE).write_text(json.dumps({"key": "0" * 16}))   # overrides changed
+    assert not drv.is_done(case, run)
+
+
+def test_solver_times_reads_last_clock(tmp_path):
+    log = tmp_path / "log.vibratedTwoPhaseEulerFoam"
+    log.write_text("Time = 0.001\n\nExecutionTime = 0.5 s  ClockTime = 1 s\n\n"
+                   "Time = 0.4\n\nExecutionTime = 12.25 s  ClockTime = 30 s\n\nEnd\n")
+    t = drv.solver_times(log)
+    assert t == {"cpu_s": 12.25, "clock_s": 30.0, "sim_time_s": 0.4}
