@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 SCENES = HERE / "scenes.toml"
 DONE = ".vibrobed-validate-done"
-ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "dem", "theory")
+ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "onset", "dem", "theory")
 _print_lock = threading.Lock()
 
 
@@ -139,6 +139,7 @@ def solver_times(log: Path) -> dict[str, float | None]:
     t = _SIMT_RE.findall(text)
     if t:
         out["sim_time_s"] = float(t[-1])
+        out["time_steps"] = len(t)
     return out
 
 
@@ -175,9 +176,19 @@ def is_done(case: Path, run: Run) -> bool:
         return False
 
 
+def solver_build(run: Run) -> str | None:
+    """mtime of the solver executable a run starts with (other sessions rebuild it)."""
+    app = "vibratedCfdDemFoam" if run.kind == "dem" else "vibratedTwoPhaseEulerFoam"
+    exe = shutil.which(app)
+    if not exe:
+        return None
+    return time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(os.stat(exe).st_mtime))
+
+
 def execute(run: Run, runs_dir: Path, scenes_file: Path, nice: int) -> dict:
     case = runs_dir / run.name
     t0 = time.time()
+    build = solver_build(run)
     if case.exists():
         shutil.rmtree(case)            # interrupted or changed: start clean
     case = prepare(run, runs_dir, scenes_file)
@@ -191,7 +202,8 @@ def execute(run: Run, runs_dir: Path, scenes_file: Path, nice: int) -> dict:
     fatal = any("FOAM FATAL" in p.read_text(errors="replace") for p in logs)
     ok = proc.returncode == 0 and not fatal and (case / "analysis" / "summary.json").is_file()
     rec = {"key": run.key(), "ok": ok, "returncode": proc.returncode, "fatal": fatal,
-           "allrun_wall_s": round(wall, 1), "finished": time.strftime("%Y-%m-%dT%H:%M:%S")}
+           "allrun_wall_s": round(wall, 1), "finished": time.strftime("%Y-%m-%dT%H:%M:%S"),
+           "solver_build": build}
     if ok:
         (case / DONE).write_text(json.dumps(rec, indent=1))
     return rec
@@ -209,7 +221,10 @@ def collect(run: Run, runs_dir: Path) -> dict:
     rec.update(solver_times(solver_log))
     marker = case / DONE
     if marker.is_file():
-        rec["allrun_wall_s"] = json.loads(marker.read_text()).get("allrun_wall_s")
+        mk = json.loads(marker.read_text())
+        rec["allrun_wall_s"] = mk.get("allrun_wall_s")
+        rec["finished"] = mk.get("finished")
+        rec["solver_build"] = mk.get("solver_build")
     meta = case / "vibrobed-case.json"
     if meta.is_file():
         res = json.loads(meta.read_text()).get("resolved", {})

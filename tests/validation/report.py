@@ -474,6 +474,24 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
             L += [f"![frequency]({figs['frequency']})", ""]
     else:
         L += ["(no frequency runs finished)", ""]
+    onset = sorted((r for r in done if "onset" in r["scenes"]), key=lambda r: r["U_Umf"])
+    if onset:
+        L += ["## 3b. Diagnostic: a higher gas flow (scene `onset`)", "",
+              "| run | r(2T) | r(T) | D_b mm | u_b m/s | bubbles/frame | verdict | wall s |",
+              "|---|---|---|---|---|---|---|---|"]
+        for r in onset:
+            m = r["m"]
+            L.append(f"| {run_label(r)} | {_f(m['r2T'], sd=m['r2T_sd'])} | {_f(m['r1T'])} | "
+                     f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} | {_f(m['u_b'])} | "
+                     f"{_f(m['per_frame'], 1, 1)} | {r['verdict']} | {_f(r['clock_s'], 1, 0)} |")
+            if r.get("snapshot_figure") is None:
+                snap = Path(r["analysis_dir"]) / "snapshots.png"
+                if snap.is_file():
+                    tag = r["name"].replace(".", "p")
+                    shutil.copy(snap, figdir / f"snapshots-{tag}.png")
+                    r["snapshot_figure"] = f"figures/snapshots-{tag}.png"
+        L += [""] + [f"Snapshots {run_label(r)}: ![snap]({r['snapshot_figure']})"
+                     for r in onset if r.get("snapshot_figure")] + [""]
     L += ["## 4. CFD-DEM, reduced tutorial (tutorials/vibratedCfdDemFoam/vibratedBed2D)", ""]
     if dem:
         m = dem["m"]
@@ -504,13 +522,19 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     if notes.is_file():
         L += ["", "## 7. Notes and figure descriptions (tests/validation/" + notes.name + ")", "",
               notes.read_text().strip(), ""]
-    L += ["", "## All runs", "", "| run | scenes | cells | simulated s | solver clock s | "
-          "cpu s | clock s per simulated s | done |", "|---|---|---|---|---|---|---|---|"]
+    L += ["", "## All runs", "",
+          "Solver build = modification time (UTC) of the solver executable when the run started "
+          "(recorded from the `onset`/`frequency`/`dem` runs on; the earlier runs all started "
+          "before 21:29 UTC, when the executable was still the 20:29:50 UTC build).", "",
+          "| run | scenes | cells | simulated s | solver clock s | "
+          "cpu s | clock s per simulated s | finished | solver build | done |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         cells = (r.get("resolved") or {}).get("cells")
         L.append(f"| {r['name']} | {','.join(r['scenes'])} | {cells if cells else '-'} | "
                  f"{_f(r.get('sim_time_s'), 1, 2)} | {_f(r.get('clock_s'), 1, 0)} | "
                  f"{_f(r.get('cpu_s'), 1, 0)} | {_f(r.get('sim_per_clock'), 1, 0)} | "
+                 f"{r.get('finished') or '-'} | {r.get('solver_build') or '-'} | "
                  f"{'yes' if r['done'] else 'no'} |")
     (report_dir / "validation.md").write_text("\n".join(L) + "\n")
 
@@ -625,18 +649,32 @@ def _recommendation(ladder: list[dict], ps: dict) -> list[str]:
         if r.get("sim_per_clock"):
             by_cell.setdefault(r["cell_mm"], []).append(r["sim_per_clock"])
     cost = {c: sorted(v)[len(v) // 2] for c, v in by_cell.items()}
-    R.append("Measured cost (median over models, this shared machine, 1 rank): "
-             + ", ".join(f"{c:g} mm: {cost[c]:.0f} s wall per simulated second"
-                         for c in sorted(cost, reverse=True)) + ".")
-    if len(cost) >= 2:
-        cs = sorted(cost)
-        # cost ~ cell^-p between the extremes of the ladder
-        p = math.log(cost[cs[0]] / cost[cs[-1]]) / math.log(cs[-1] / cs[0])
-        R.append(f"Cost scales as Δ^-{p:.1f} over the ladder (2D cells ∝ Δ^-2, time step set by "
-                 "maxDeltaT = T/200 rather than the Courant number at these sizes). "
-                 "Extrapolated: " + ", ".join(
-                     f"{c:g} mm ≈ {cost[cs[0]] * (cs[0] / c) ** p:.0f} s per simulated second"
-                     for c in (4.0, 3.0, 2.0)) + " (a 20-period = 4 s run costs 4× that).")
+    cpu: dict[float, list[float]] = {}
+    for r in ladder:
+        if r.get("cpu_s") and r.get("sim_time_s"):
+            cpu.setdefault(r["cell_mm"], []).append(r["cpu_s"] / r["sim_time_s"])
+    cpu_med = {c: sorted(v)[len(v) // 2] for c, v in cpu.items()}
+    R.append("Measured cost (median over models, 1 rank): "
+             + ", ".join(f"{c:g} mm: {cost[c]:.0f} s wall ({cpu_med.get(c, float('nan')):.0f} s CPU)"
+                         " per simulated second" for c in sorted(cost, reverse=True))
+             + ". Wall time is CPU time × the machine's sharing factor (≈ 1–4 here).")
+    steps: dict[float, list[float]] = {}
+    for r in ladder:
+        if r.get("time_steps") and r.get("sim_time_s"):
+            steps.setdefault(r["cell_mm"], []).append(r["time_steps"] / r["sim_time_s"])
+    if steps:
+        R.append("Time steps per simulated second (median): " + ", ".join(
+            f"{c:g} mm: {sorted(v)[len(v) // 2]:.0f}" for c, v in sorted(steps.items(), reverse=True))
+            + " (maxDeltaT = T/200 gives 1000; more means the Courant number limits the step).")
+    if len(cpu_med) >= 2:
+        xs = [math.log(c) for c in cpu_med]
+        ys = [math.log(v) for v in cpu_med.values()]
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        p = -sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        a = math.exp(my + p * mx)
+        R.append(f"CPU cost per simulated second fits ≈ {a:.3g} · Δ[mm]^-{p:.2f} s over the ladder; "
+                 "extrapolated: " + ", ".join(f"{c:g} mm ≈ {a * c ** -p:.0f} s CPU" for c in (3.0, 2.0))
+                 + " per simulated second (the Courant limit makes finer meshes costlier still).")
     R += ["", "| model | cells that bubbled (D_b found) | coarsest cell with E_fine < 20 % | "
           "verdict at the finest cell |", "|---|---|---|---|"]
     for model in sorted({r["model"] for r in ladder}):

@@ -26,12 +26,15 @@ def test_shared_runs_appear_once():
     runs = drv.expand(drv.SCENES, "quick", ["ladder", "frequency", "free", "ss125", "fine", "dem"])
     names = [r.name for r in runs]
     assert len(names) == len(set(names))
-    # the sweep's 5 Hz point is the fine rung's GuoBoyce run (quick: frequency_cell 4 mm)
+    # the sweep brackets 5 Hz; its 5 Hz point is the fine rung's run at the same cell (the report
+    # joins them), so no second 5 Hz run exists at that cell
+    sweep = [r for r in runs if "frequency" in r.scenes]
+    fs = sorted(r.frequency for r in sweep)
+    assert fs[0] < 5.0 < fs[-1]
+    cell = sweep[0].cell_mm
     five = [r for r in runs if r.model == "GuoBoyce" and r.frequency == 5.0 and r.amplitude > 0
-            and r.cell_mm == 4.0]
-    assert len(five) == 1 and set(five[0].scenes) == {"fine", "frequency"}
-    sweep = sorted(r.frequency for r in runs if "frequency" in r.scenes)
-    assert sweep[0] < 5.0 < sweep[-1]
+            and r.cell_mm == cell and r.U_Umf == 1.37]
+    assert len(five) == 1 and "fine" in five[0].scenes
     free = [r for r in runs if r.amplitude == 0.0]
     assert free and all("free" in r.scenes for r in free)
     assert runs[-1].kind == "dem"            # the two-rank run goes last
@@ -62,4 +65,4 @@ def test_solver_times_reads_last_clock(tmp_path):
     log.write_text("Time = 0.001\n\nExecutionTime = 0.5 s  ClockTime = 1 s\n\n"
                    "Time = 0.4\n\nExecutionTime = 12.25 s  ClockTime = 30 s\n\nEnd\n")
     t = drv.solver_times(log)
-    assert t == {"cpu_s": 12.25, "clock_s": 30.0, "sim_time_s": 0.4}
+    assert t == {"cpu_s": 12.25, "clock_s": 30.0, "sim_time_s": 0.4, "time_steps": 2}

@@ -77,9 +77,12 @@ int main(int argc, char *argv[])
     );
 
     #include "pUf/createDDtU.H"
-    #include "pU/createDDtU.H"
+    #include "createRestartableDDtU.H"      // vibroBed issue 9: DDtU kept over restarts
 
     // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+    #include "createStabilityChecks.H"      // vibroBed issue 9
+    #include "restoreRestartState.H"        // vibroBed issue 9: nothing lost on restart
 
     Info<< "\nStarting time loop\n" << endl;
 
@@ -97,6 +100,7 @@ int main(int argc, char *argv[])
         while (pimple.loop())
         {
             fluid.solve();
+            #include "checkAlphaBounds.H"       // vibroBed issue 9: stop naming the cause
             fluid.correct();
 
             #include "contErrs.H"

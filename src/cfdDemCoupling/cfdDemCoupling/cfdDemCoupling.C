@@ -412,6 +412,18 @@ void Foam::cfdDemCoupling::write()
 {
     if (mesh_.time().writeTime())
     {
+        // vibroBed issue 9: LIGGGHTS 3.8 aborts write_restart of a domain
+        // without atoms with an unrelated message ("Atom types must start
+        // from 1"); once every particle has left, say so and write the gas only.
+        if (parts_.empty() && nLostTotal_ > 0)
+        {
+            WarningInFunction
+                << "No particles remain (all " << nLostTotal_ << " left the DEM"
+                << " domain): the LIGGGHTS restart file of t = "
+                << mesh_.time().timeName() << " is not written, so the run"
+                << " cannot be restarted from this time" << endl;
+            return;
+        }
         if (Pstream::master()) mkDir(caseDir()/"restart");
         dem_->writeRestart(restartFile(mesh_.time().timeName()));
     }

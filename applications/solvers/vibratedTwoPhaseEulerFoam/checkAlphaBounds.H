@@ -1,0 +1,55 @@
+/*---------------------------------------------------------------------------*\
+    vibroBed: vibratedTwoPhaseEulerFoam - stop with the cause when the phase
+    fraction solve leaves [0, 1) or produces NaN/Inf (issue 9).
+    twoPhaseSystem::solve clips an unbounded implicit solution to [0, 1]; a
+    cell at alpha.particles = 1 holds no gas, and the drag model's 1/alpha.air
+    terms then end the run with a floating-point exception and no message.  The usual cause is a solids pressure too stiff for the implicit
+    particle-pressure solve, e.g. an initial packing above alphaMax with a
+    frictional model whose pressure is not capped there.
+    License: GPL-3.0-or-later
+\*---------------------------------------------------------------------------*/
+{
+    scalar aMax = -GREAT;
+    scalar aMin = GREAT;
+    label nBad = 0;
+    label badCell = -1;
+    auto visit = [&](const scalarField& values, const bool internal)
+    {
+        forAll(values, i)
+        {
+            const scalar a = values[i];
+            if (!std::isfinite(a) || a >= 1 || a < -1e-6)
+            {
+                if (internal && badCell < 0) badCell = i;
+                ++nBad;
+            }
+            if (std::isfinite(a))
+            {
+                aMax = max(aMax, a);
+                aMin = min(aMin, a);
+            }
+        }
+    };
+    visit(alpha1.primitiveField(), true);
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        visit(alpha1.boundaryField()[patchi], false);
+    }
+    reduce(nBad, sumOp<label>());
+    if (nBad > 0)
+    {
+        reduce(aMax, maxOp<scalar>());
+        reduce(aMin, minOp<scalar>());
+        FatalErrorInFunction
+            << alpha1.name() << " left [0, 1) after the phase-fraction solve at t = "
+            << runTime.timeName() << ": " << nBad << " cell(s) with NaN/Inf or a value"
+            << " outside [0, 1) (min " << aMin << ", max " << aMax << "; first bad cell "
+            << badCell << " on processor " << Pstream::myProcNo() << ")." << nl
+            << "    The solids pressure is too stiff for the implicit particle-pressure"
+            << " solve.  Initial packing: max " << alpha1StartMax << " against alphaMax "
+            << phase1.alphaMax() << " (constant/phaseProperties); a packing above alphaMax"
+            << " needs a frictional model capped there (SchaefferAlphaMax) or an initial"
+            << " field below alphaMax, else lower deltaT (maxCo, minStepsPerPeriod)."
+            << exit(FatalError);
+    }
+}
