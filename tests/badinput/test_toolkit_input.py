@@ -2,7 +2,7 @@
 
 Only what tests/cases/test_params.py and tests/postprocess/test_cli.py do not already cover:
 vibration f <= 0 given on the command line, a wrong type inside a table key
-(friction.coefficients), unknown keys through --set; VTK frames that are empty (0 bytes), a
+(friction.coefficients: found by this suite as a traceback, fixed in cases/ since), unknown keys through --set; VTK frames that are empty (0 bytes), a
 truncated or non-JSON .vtm.series, a series naming a frame file that is not there.
 
 License: GPL-3.0-or-later
@@ -51,9 +51,6 @@ def test_generator_names_the_bad_key(tmp_path, setting, words):
     assert not (tmp_path / "case").exists()        # nothing half-written
 
 
-@pytest.mark.xfail(strict=True, reason="cases/ defect found by issue 9: a non-number inside "
-                   "friction.coefficients reaches the template and raises ValueError "
-                   "(traceback, exit 1) instead of naming the key")
 def test_generator_names_a_non_number_friction_coefficient(tmp_path):
     proc = _case_cli(tmp_path, 'friction.coefficients={phi = "steep"}')
     err = proc.stderr + proc.stdout

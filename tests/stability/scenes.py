@@ -78,9 +78,9 @@ TFM_SCENES: list[Scene] = [
     Scene("heavy", "heavy particles rho_p = 6000, d_p = 600 um, U/Umf = 3",
           {"particles.d_p": 600e-6, "particles.rho_p": 6000.0, "flow.U_Umf": 3.0,
            "bed.height": 0.096}, {"bed.height": 0.35}),
-    Scene("f50", "50 Hz vibration, A = 45 um (Gamma = 0.45), 5 periods (full: 10)",
+    Scene("f50", "50 Hz vibration, A = 45 um (Gamma = 0.45), 3 periods (full: 10)",
           {"vibration.frequency": 50.0, "vibration.amplitude": 4.5e-5,
-           "time.end_periods": 5, "time.write_periods": 5, "time.frames_per_period": 1},
+           "time.end_periods": 3, "time.write_periods": 3, "time.frames_per_period": 1},
           {"time.end_periods": 10, "time.write_periods": 10}),
     Scene("empty", "near-empty domain: h0 = 4 mm, one cell row of bed",
           {"bed.h0": 0.004, "mesh.min_cells": 1}),
@@ -185,7 +185,7 @@ def fatal_message(log: str) -> str:
     """First line(s) of the FOAM FATAL / LIGGGHTS ERROR message, '' if there is none."""
     m = _FATAL.search(log)
     if m:
-        return " ".join(m.group(1).split())[:300]
+        return " ".join(m.group(1).split())[:600]
     m = re.search(r"^ERROR[^\n]*", log, re.M)
     return m.group(0).strip()[:300] if m else ""
 

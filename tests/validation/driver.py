@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 SCENES = HERE / "scenes.toml"
 DONE = ".vibrobed-validate-done"
-ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "onset", "dem", "theory")
+ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "onset", "stock", "dem", "theory")
 _print_lock = threading.Lock()
 
 
@@ -176,9 +176,15 @@ def is_done(case: Path, run: Run) -> bool:
         return False
 
 
+def solver_log(case: Path, run: Run) -> Path:
+    if run.kind == "dem":
+        return case / "log.vibratedCfdDemFoam"
+    return case / f"log.{run.overrides.get('run.application', 'vibratedTwoPhaseEulerFoam')}"
+
+
 def solver_build(run: Run) -> str | None:
     """mtime of the solver executable a run starts with (other sessions rebuild it)."""
-    app = "vibratedCfdDemFoam" if run.kind == "dem" else "vibratedTwoPhaseEulerFoam"
+    app = solver_log(Path("."), run).name[len("log."):]
     exe = shutil.which(app)
     if not exe:
         return None
@@ -216,9 +222,8 @@ def collect(run: Run, runs_dir: Path) -> dict:
     rec["case"] = str(case)
     rec["key"] = run.key()
     rec["done"] = is_done(case, run)
-    solver_log = case / ("log.vibratedCfdDemFoam" if run.kind == "dem"
-                         else "log.vibratedTwoPhaseEulerFoam")
-    rec.update(solver_times(solver_log))
+    rec.update(solver_times(solver_log(case, run)))
+    rec["application"] = solver_log(case, run).name[len("log."):]
     marker = case / DONE
     if marker.is_file():
         mk = json.loads(marker.read_text())
@@ -299,8 +304,7 @@ def main(argv: list[str] | None = None) -> int:
             i = next(counter)
             say(f"[{i}/{n}] {r.name}: start")
             rec = execute(r, runs_dir, args.scenes_file, args.nice)
-            times = solver_times(runs_dir / r.name / ("log.vibratedCfdDemFoam" if r.kind == "dem"
-                                                      else "log.vibratedTwoPhaseEulerFoam"))
+            times = solver_times(solver_log(runs_dir / r.name, r))
             state = "done" if rec["ok"] else f"FAILED (rc {rec['returncode']}, see validate.log)"
             say(f"[{i}/{n}] {r.name}: {state} in {rec['allrun_wall_s']:.0f} s "
                 f"(solver clock {times['clock_s']} s, cpu {times['cpu_s']} s)")

@@ -415,7 +415,7 @@ void Foam::cfdDemCoupling::write()
         // vibroBed issue 9: LIGGGHTS 3.8 aborts write_restart of a domain
         // without atoms with an unrelated message ("Atom types must start
         // from 1"); once every particle has left, say so and write the gas only.
-        if (parts_.empty() && nLostTotal_ > 0)
+        if (parts_.size() == 0 && nLostTotal_ > 0)
         {
             WarningInFunction
                 << "No particles remain (all " << nLostTotal_ << " left the DEM"
