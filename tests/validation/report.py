@@ -149,7 +149,7 @@ def theory() -> dict:
 def _fine(r: dict) -> str:
     if r["cell_mm"] == r["finest_cell_mm"]:
         return "ref"
-    return f"{r['err_fine'] * 100:.0f} %"
+    return f"{r['err_fine'] * 100:.2f} %"
 
 
 def run_label(r: dict) -> str:
