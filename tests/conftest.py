@@ -9,33 +9,18 @@ from pathlib import Path
 
 import pytest
 
+from foamenv import FoamEnvironmentError, sourced_environment
+
 REPO = Path(__file__).resolve().parents[1]
-
-
-def _sourced_environment() -> dict[str, str]:
-    """Environment of a bash shell that sourced etc/bashrc."""
-    proc = subprocess.run(
-        ["bash", "-c", f". '{REPO}/etc/bashrc' >/dev/null && env -0"],
-        capture_output=True,
-        check=False,
-    )
-    if proc.returncode != 0:
-        pytest.fail(
-            "sourcing etc/bashrc failed (run bin/vibrobed-setup first):\n"
-            + proc.stderr.decode(errors="replace")
-        )
-    env: dict[str, str] = {}
-    for item in proc.stdout.split(b"\0"):
-        if b"=" in item:
-            key, _, value = item.partition(b"=")
-            env[key.decode()] = value.decode(errors="replace")
-    return env
 
 
 @pytest.fixture(scope="session")
 def foam_env() -> dict[str, str]:
     """The environment every OpenFOAM command of the tests runs in."""
-    return _sourced_environment()
+    try:
+        return dict(sourced_environment())
+    except FoamEnvironmentError as error:
+        pytest.fail(str(error))
 
 
 class FoamRunError(AssertionError):

@@ -8,7 +8,6 @@ import json
 import os
 import re
 import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
@@ -17,7 +16,6 @@ from vibrobed_cases import load
 from vibrobed_cases.generator import case_files, write_case
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "cases" / "examples" / "vibratedBed.toml"
-VIBROBED_DIR = Path(__file__).resolve().parents[2]
 OSC = ["inlet_oscillation.mean=1.92", "inlet_oscillation.amplitude=1.25"]
 
 
@@ -127,7 +125,7 @@ def test_refuses_to_overwrite_a_foreign_folder(tmp_path):
 
 @pytest.mark.foam
 @pytest.mark.parametrize("variant", [[], ["vibration.amplitude=0", *OSC], ["bed.geometry='3D'"]])
-def test_openfoam_reads_every_dictionary(tmp_path, variant):
+def test_openfoam_reads_every_dictionary(tmp_path, variant, run_foam):
     """foamDictionary parses each generated file; blockMesh + setFields make the bed."""
     case = tmp_path / "c"
     write_case(load(EXAMPLE, [*variant, "mesh.cell_size='10 mm'", "bed.thickness=0.02"]), case)
@@ -140,9 +138,7 @@ def test_openfoam_reads_every_dictionary(tmp_path, variant):
         + ["foamDictionary system/controlDict -entry writeFormat -set ascii > /dev/null",
            "blockMesh > log.blockMesh 2>&1 || exit 1", "setFields > log.setFields 2>&1 || exit 1",
            "foamDictionary -entry internalField 0/alpha.particles | head -c 20000"])
-    proc = subprocess.run(["bash", "-c", f". {VIBROBED_DIR}/etc/bashrc > /dev/null && cd {case} "
-                           f"&& {script}"], capture_output=True, text=True, errors="replace")
-    assert proc.returncode == 0, proc.stdout + proc.stderr
+    proc = run_foam(script, cwd=case)
     values = [float(x) for x in re.findall(r"^(?:\d+(?:\.\d*)?(?:e-?\d+)?)$", proc.stdout, re.M)]
     # 20 x 35 cells, h0 = 0.1 m = 10 rows of 10 mm at alpha_init, the rest empty
     nz = 2 if "bed.geometry='3D'" in variant else 1

@@ -33,6 +33,8 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "tests"))
+from foamenv import sourced_environment  # noqa: E402  (shared with tests/conftest.py)
 HERE = Path(__file__).resolve().parent
 REDUCED_BASE = HERE / "base.toml"
 FULL_BASE = REPO / "cases" / "examples" / "vibratedBed.toml"
@@ -262,25 +264,8 @@ def classify_tfm(case: Path, log: str, returncode: int, wall: float, alpha_limit
 
 
 # ----------------------------------------------------------------------- running
-def _env() -> dict[str, str]:
-    proc = subprocess.run(["bash", "-c", f". '{REPO}/etc/bashrc' >/dev/null && env -0"],
-                          capture_output=True, check=True)
-    env = {}
-    for item in proc.stdout.split(b"\0"):
-        if b"=" in item:
-            k, _, v = item.partition(b"=")
-            env[k.decode()] = v.decode(errors="replace")
-    return env
-
-
-_ENV: dict[str, str] | None = None
-
-
 def foam_env() -> dict[str, str]:
-    global _ENV
-    if _ENV is None:
-        _ENV = _env()
-    return _ENV
+    return dict(sourced_environment())
 
 
 def run_tfm(scene: Scene, model: str, workdir: Path, size: str = "reduced",
