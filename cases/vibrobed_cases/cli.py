@@ -3,6 +3,7 @@
     vibrobed-case new params.toml -o <caseDir> [--set section.key=value ...]
     vibrobed-case check params.toml [--set ...]
     vibrobed-case sweep sweep.toml [--dry-run] [--set ...]
+    vibrobed-case umf params.toml [--velocities ...] [-o dir] [--jobs 1|2]
     vibrobed-case schema            (the parameter reference, Markdown)
     vibrobed-case example           (a commented example parameter file)
 
@@ -26,13 +27,24 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "vibratedBed.toml"
 
 def _summary(params) -> str:
     r, v = params.resolved, params.values
+    if "dem" in r:
+        d = r["dem"]
+        method = [f"  variant       {r['variant']}  (vibratedCfdDemFoam, {v['dem']['drag']}, "
+                  f"{v['run']['ranks']} rank(s))",
+                  f"  parcels       {d['n_parcels']} of {d['d_parcel'] * 1e3:.4g} mm "
+                  f"(x{v['dem']['coarse_graining']:g}), DEM dt {d['dt']:.4g} s = "
+                  f"{d['dt_rayleigh']:.3g} t_R, CFD dt {d['cfd_dt']:.4g} s"]
+    else:
+        method = [f"  variant       {r['variant']}  ({v['run']['application']}, "
+                  f"{v['friction']['model']}, {v['run']['ranks']} rank(s))"]
     return "\n".join([
-        f"  variant       {r['variant']}  ({v['run']['application']}, "
-        f"{v['friction']['model']}, {v['run']['ranks']} rank(s))",
+        *method,
         f"  Umf           {r['Umf']:.4g} m/s ({r['Umf_source']}), U = {r['U_Umf']:.4g} Umf "
         f"= {r['U']:.4g} m/s",
         f"  vibration     f = {v['vibration']['frequency']:g} Hz, "
-        f"A = {v['vibration']['amplitude'] * 1e3:g} mm, Gamma = {r['Gamma']:.3f}",
+        + (f"table {r['table']['quantity']} ({r['table']['samples']} samples)"
+           if "table" in r else f"A = {v['vibration']['amplitude'] * 1e3:g} mm")
+        + f", Gamma = {r['Gamma']:.3f}",
         f"  f_r* (Eq. 1)  {r['f_r_star']:.3f} Hz at h0 = {v['bed']['h0']:g} m",
         f"  mesh          {' x '.join(map(str, r['cells']))} = {r['n_cells']} cells of "
         f"{r['cell_size'] * 1e3:.3g} mm ({r['cell_size_d_p']:.3g} d_p)",
@@ -69,6 +81,25 @@ def main(argv: list[str] | None = None) -> int:
     p_sw.add_argument("--dry-run", action="store_true", help="generate the cases, run nothing")
     p_sw.add_argument("--list", action="store_true", help="list the cases and their state")
 
+    p_umf = sub.add_parser("umf", help="measure Umf in the solver (narrow column, velocity ladder)")
+    p_umf.add_argument("params", help="parameter file (TOML)")
+    p_umf.add_argument("--set", **setopt)
+    p_umf.add_argument("--velocities", metavar="LIST", help="U/Umf of the parameter file, "
+                       "'0.5,0.8,1.2', or velocities '0.02,0.04,0.08 m/s' (default: 0.2 .. 1.5 "
+                       "x the Ergun Umf at voidage 1 - alpha_init)")
+    p_umf.add_argument("-o", "--output", help="output folder (default: <params>-umf)")
+    p_umf.add_argument("--jobs", type=int, default=1, choices=(1, 2), help="runs side by side")
+    p_umf.add_argument("--nice", type=int, default=10, help="niceness of the runs (default 10)")
+    p_umf.add_argument("--duration", type=float, default=3.0, help="simulated s per run")
+    p_umf.add_argument("--average", type=float, default=0.5,
+                       help="fraction of each run (at its end) averaged (default 0.5)")
+    p_umf.add_argument("--cells-wide", type=int, default=6, help="column width in cells")
+    p_umf.add_argument("--branch", choices=("ergun", "linear"), default="ergun",
+                       help="packed-bed branch: a U + b U^2 or a U through the origin")
+    p_umf.add_argument("--plateau", choices=("weight", "measured"), default="weight",
+                       help="Umf where the branch meets the bed weight (default) or the "
+                       "measured plateau")
+
     sub.add_parser("schema", help="print the parameter reference (Markdown)")
     sub.add_parser("example", help="print a commented example parameter file")
 
@@ -97,6 +128,9 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"case written: {args.output}")
                 print(_summary(params))
                 print(f"run it:  cd {args.output} && ./Allrun")
+        elif args.cmd == "umf":
+            from . import umf as umfmod
+            return umfmod.command(args)
         elif args.cmd == "sweep":
             sw = sweepmod.load_sweep(args.sweep, args.set)
             if args.list:

@@ -1,6 +1,8 @@
 """vibroBed: write a runnable OpenFOAM case from a validated parameter set.
 
-The Jinja2 templates under ``templates/vibratedBed`` are rendered with
+The Jinja2 templates under ``templates/vibratedBed`` (two-fluid model) or
+``templates/vibratedBedCfdDem`` (CFD-DEM, ``case.solver = "cfd-dem"``; it
+shares frameMotionProperties, g and the macros of the first) are rendered with
 ``p`` (the parameter values), ``r`` (the resolved quantities) and a few
 switches; the generator decides which files the scene needs (no
 decomposeParDict for a serial run).  The case also receives
@@ -19,24 +21,32 @@ from typing import Any
 
 import jinja2
 
+from . import shaker
 from .params import Params
 from .schema import FRICTION_MODELS, SCHEMA, VIBROBED_FRICTION_MODELS
 
 TEMPLATE_DIR = Path(__file__).parent / "templates" / "vibratedBed"
+DEM_TEMPLATE_DIR = Path(__file__).parent / "templates" / "vibratedBedCfdDem"
+#: files of the two-fluid template a CFD-DEM case writes as they are
+DEM_SHARED = ("constant/frameMotionProperties", "constant/g")
 EXECUTABLES = ("Allrun", "Allclean")
 GENERATOR_VERSION = 1
 
 
 def _num(value: float, digits: int = 10) -> str:
-    """A number as OpenFOAM reads it: short, exact enough, no trailing noise."""
+    """A number as OpenFOAM reads it: short, exact enough, no trailing noise (words pass)."""
+    if isinstance(value, str):
+        return value
     if isinstance(value, int) and not isinstance(value, bool):
         return str(value)
     text = f"{float(value):.{digits}g}"
     return "0" if text == "-0" else text
 
 
-def _environment() -> jinja2.Environment:
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
+def _environment(template_dir: Path = TEMPLATE_DIR) -> jinja2.Environment:
+    loader = jinja2.ChoiceLoader([jinja2.FileSystemLoader(str(template_dir)),
+                                  jinja2.FileSystemLoader(str(TEMPLATE_DIR))])
+    env = jinja2.Environment(loader=loader,
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                              trim_blocks=True, lstrip_blocks=True, autoescape=False)
     env.filters["n"] = _num
@@ -53,20 +63,30 @@ def case_files(params: Params) -> dict[str, str]:
     coeffs.update(v["friction"]["coefficients"])
     context = {"p": v, "r": r, "two_d": v["bed"]["geometry"] == "2D", "libs": libs,
                "friction_coeffs": coeffs}
-    env = _environment()
+    template_dir = DEM_TEMPLATE_DIR if v["case"]["solver"] == "cfd-dem" else TEMPLATE_DIR
+    env = _environment(template_dir)
+    names = [p.relative_to(template_dir).as_posix() for p in sorted(template_dir.rglob("*"))
+             if p.is_file() and not p.name.startswith("_")]
+    if template_dir == DEM_TEMPLATE_DIR:
+        names = sorted({*names, *DEM_SHARED})
     out: dict[str, str] = {}
-    for path in sorted(TEMPLATE_DIR.rglob("*")):
-        rel = path.relative_to(TEMPLATE_DIR).as_posix()
-        if path.is_dir() or path.name.startswith("_"):
-            continue
+    for rel in names:
         if rel == "system/decomposeParDict" and v["run"]["ranks"] == 1:
             continue
         out[rel] = env.get_template(rel).render(context)
-    out["params.toml"] = dump_toml(v)
+    out.update(params.files)
+    # the case's own params.toml names the copied table, so it regenerates the case
+    recorded = {s: dict(vals) for s, vals in v.items()}
+    if v["vibration"].get("table") is not None:
+        recorded["vibration"]["table"] = shaker.CASE_FILE
+    out["params.toml"] = dump_toml(recorded)
+    for sname in ("vibration", "dem"):
+        if sname in recorded:
+            recorded[sname] = {k: x for k, x in recorded[sname].items() if x is not None}
     files = sorted([*out, "vibrobed-case.json"])
     out["vibrobed-case.json"] = json.dumps(
         {"generator": "vibrobed-case", "version": GENERATOR_VERSION,
-         "parameters": v, "resolved": r, "warnings": params.warnings, "files": files},
+         "parameters": recorded, "resolved": r, "warnings": params.warnings, "files": files},
         indent=2, sort_keys=False) + "\n"
     return out
 
@@ -110,9 +130,9 @@ def dump_toml(values: dict[str, dict[str, Any]]) -> str:
         if sname not in values:
             continue
         lines.append(f"[{sname}]")
-        width = max(len(k) for k in sec.keys)
         items = [(k, key, _toml(values[sname][k])) for k, key in sec.keys.items()
-                 if values[sname][k] is not None]
+                 if values[sname].get(k) is not None]
+        width = max(len(k) for k, _, _ in items)
         vwidth = min(24, max(len(t) for _, _, t in items))
         for k, key, text in items:
             unit = f" [{key.unit}]" if key.unit and key.unit != "-" else ""

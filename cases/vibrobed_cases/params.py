@@ -13,12 +13,13 @@ import copy
 import math
 import re
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import physics
-from .schema import FRICTION_MODELS, FRICTION_OPTIONAL, SCHEMA, Key, defaults
+from . import dem, physics, shaker
+from .schema import (FRICTION_MODELS, FRICTION_OPTIONAL, FRICTION_WORD_COEFFS, SCHEMA, Key,
+                     defaults)
 
 
 class ParamError(ValueError):
@@ -37,6 +38,7 @@ class Params:
     resolved: dict[str, Any]              # derived quantities
     warnings: list[str]
     source: str = ""
+    files: dict[str, str] = field(default_factory=dict)   # extra case files (shaker table)
 
 
 # ---------------------------------------------------------------------------
@@ -100,7 +102,8 @@ def _check_value(name: str, key: Key, value: Any, problems: list[str]) -> Any:
         problems.append(f"{name}: must be a finite number (got {value})")
         return None
     if key.choices is not None and isinstance(value, str) and value not in key.choices:
-        problems.append(f"{name}: must be one of {', '.join(key.choices)} (got '{value}')")
+        also = " or a number" if float in key.type else ""
+        problems.append(f"{name}: must be one of {', '.join(key.choices)}{also} (got '{value}')")
         return None
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         if key.gt is not None and not value > key.gt:
@@ -170,9 +173,6 @@ def _close(name: str, known: dict[str, Any]) -> str:
 
 def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> None:
     p, bed, flow, fr = v["particles"], v["bed"], v["flow"], v["friction"]
-    if v["case"]["solver"] == "cfd-dem":
-        problems.append("case.solver: 'cfd-dem' is not available yet (the CFD-DEM template "
-                        "will be added with vibratedCfdDemFoam); use 'tfm'")
     if bed["h0"] >= bed["height"]:
         problems.append(f"bed.h0: the initial bed ({bed['h0']:g} m) must be lower than "
                         f"bed.height ({bed['height']:g} m)")
@@ -213,6 +213,10 @@ def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> Non
         if name not in known:
             problems.append(f"friction.coefficients.{name}: unknown coefficient of "
                             f"{fr['model']} (known: {', '.join(known) or 'none'})")
+        elif name in FRICTION_WORD_COEFFS:
+            if val not in FRICTION_WORD_COEFFS[name]:
+                problems.append(f"friction.coefficients.{name}: expected one of "
+                                f"{', '.join(FRICTION_WORD_COEFFS[name])}, got {val!r}")
         elif isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
             problems.append(f"friction.coefficients.{name}: expected a number, "
                             f"got {type(val).__name__} ({val!r})")
@@ -222,6 +226,11 @@ def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> Non
         if mean - osc["amplitude"] < 0:
             problems.append(f"inlet_oscillation.amplitude: {osc['amplitude']:g} exceeds the mean "
                             f"{mean:g}: the inlet would suck gas in")
+    try:
+        cell_m: float | None = cell_size(v["mesh"]["cell_size"], p["d_p"])
+    except ValueError:
+        cell_m = None
+    dem.check(v, problems, cell_m)
 
 
 def _warnings(v: dict[str, dict[str, Any]]) -> list[str]:
@@ -233,6 +242,10 @@ def _warnings(v: dict[str, dict[str, Any]]) -> list[str]:
     if v["run"]["application"] == "twoPhaseEulerFoam" and v["vibration"]["amplitude"] > 0:
         out.append("run.application: the stock twoPhaseEulerFoam ignores "
                    "frameMotionProperties; the bed will NOT be vibrated")
+    if (v["run"]["application"] == "twoPhaseEulerFoam"
+            and v["friction"].get("pressure_gradient", "implicit") != "implicit"):
+        out.append("friction.pressure_gradient: only vibratedTwoPhaseEulerFoam applies the "
+                   "explicit frictional-pressure gradient; the stock solver ignores it")
     if physics.gamma(v["vibration"]["amplitude"], v["vibration"]["frequency"]) > 1:
         out.append("vibration: Gamma > 1, the bed lifts off the distributor every cycle")
     return out
@@ -270,9 +283,11 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
         umf = physics.umf_wen_yu(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"])
         umf_source = "Wen-Yu correlation"
     elif flow["Umf"] == "ergun":
+        eps = voidage_mf(v)
         umf = physics.umf_ergun(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"],
-                                flow["voidage_mf"], flow["sphericity"])
-        umf_source = f"Ergun equation (voidage {flow['voidage_mf']:g}, sphericity " \
+                                eps, flow["sphericity"])
+        at = " = 1 - particles.alpha_init" if flow["voidage_mf"] == "bed" else ""
+        umf_source = f"Ergun equation (voidage {eps:g}{at}, sphericity " \
                      f"{flow['sphericity']:g})"
     else:
         umf = float(flow["Umf"])
@@ -326,20 +341,47 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
     return res
 
 
+def voidage_mf(v: dict[str, dict[str, Any]]) -> float:
+    """flow.voidage_mf as a number: "bed" is the initial packing's voidage 1 - alpha_init.
+
+    With the Gidaspow drag (Ergun branch in the dense bed) the Ergun Umf at this
+    voidage is the solver's own Umf for a bed that keeps its initial packing; a bed
+    that compacts under its weight has a lower one (measure it: vibrobed-case umf).
+    """
+    eps = v["flow"]["voidage_mf"]
+    return 1.0 - v["particles"]["alpha_init"] if eps == "bed" else float(eps)
+
+
 def _variant(vibrated: bool, oscillated: bool) -> str:
     return {(False, False): "free bubbling", (True, False): "vibration",
             (False, True): "gas oscillation", (True, True): "vibration + gas oscillation"}[
         (vibrated, oscillated)]
 
 
-def from_raw(raw: dict[str, Any], overrides: list[str] | None = None, source: str = "") -> Params:
+def from_raw(raw: dict[str, Any], overrides: list[str] | None = None, source: str = "",
+             base_dir: str | Path | None = None) -> Params:
+    """Validate and resolve; ``base_dir`` is where relative file names (vibration.table) start."""
     raw = copy.deepcopy(raw)
     for item in overrides or []:
         key, value = parse_override(item)
         set_dotted(raw, key, value)
     values, warnings = validate(raw, source)
-    return Params(values=values, resolved=resolve(values), warnings=warnings, source=source)
+    dem.finish(values, warnings)
+    problems: list[str] = []
+    end_time = values["time"]["end_periods"] / values["vibration"]["frequency"]
+    files, table = shaker.load(values, Path(base_dir) if base_dir is not None else None,
+                               end_time, problems, warnings)
+    if problems:
+        raise ParamError(problems, source)
+    resolved = resolve(values)
+    if table is not None:
+        resolved.update({"frameMotion": "table", "table": table, "Gamma": table["Gamma"]})
+        resolved["variant"] = _variant(True, resolved["inlet_oscillation"] is not None)
+    if dem.is_dem(values):
+        dem.resolve(values, resolved, warnings)
+    return Params(values=values, resolved=resolved, warnings=warnings, source=source,
+                  files=files)
 
 
 def load(path: str | Path, overrides: list[str] | None = None) -> Params:
-    return from_raw(read_toml(path), overrides, str(path))
+    return from_raw(read_toml(path), overrides, str(path), Path(path).resolve().parent)

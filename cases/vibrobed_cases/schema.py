@@ -28,9 +28,13 @@ FRICTION_MODELS: dict[str, dict[str, Any]] = {
 }
 FRICTION_OPTIONAL: dict[str, tuple[str, ...]] = {
     "GuoBoyce": ("delta", "transitionSlope", "schaefferCoeff", "schaefferExponent",
-                 "nCompaction", "muMax"),
-    "SrivastavaSundaresan": ("delta", "nCompaction", "muMax"),
-    "SchaefferAlphaMax": ("coeff", "exponent", "muMax"),
+                 "nCompaction", "muMax", "strainRate"),
+    "SrivastavaSundaresan": ("delta", "nCompaction", "muMax", "strainRate"),
+    "SchaefferAlphaMax": ("coeff", "exponent", "muMax", "strainRate"),
+}
+#: coefficients that take a word, with their choices (all others are numbers)
+FRICTION_WORD_COEFFS: dict[str, tuple[str, ...]] = {
+    "strainRate": ("cellCentred", "faceAveraged"),
 }
 #: models that live in our library (need ``libs`` in controlDict)
 VIBROBED_FRICTION_MODELS = ("GuoBoyce", "SrivastavaSundaresan", "SchaefferAlphaMax")
@@ -60,6 +64,7 @@ class Section:
     doc: str
     optional: bool = False            # absent section = feature off
     free: tuple[str, ...] = field(default=())  # keys holding free tables
+    absent: str = "leave it out to switch the feature off"   # what an absent optional section means
 
 
 NUM = (int, float)
@@ -67,7 +72,8 @@ NUM = (int, float)
 SCHEMA: dict[str, Section] = {
     "case": Section(doc="what the case is and which method solves it", keys={
         "title": Key((str,), "vibrated bed", "one-line description, copied into the case"),
-        "solver": Key((str,), "tfm", "two-fluid model or CFD-DEM ('cfd-dem' is not available yet)",
+        "solver": Key((str,), "tfm", "two-fluid model (vibratedTwoPhaseEulerFoam) or CFD-DEM "
+                      "(vibratedCfdDemFoam, see [dem])",
                       choices=("tfm", "cfd-dem")),
     }),
     "particles": Section(doc="the granular phase", keys={
@@ -101,8 +107,9 @@ SCHEMA: dict[str, Section] = {
         "U_Umf": Key(NUM, 1.4, "superficial velocity over minimum fluidization velocity", "-", gt=0),
         "Umf": Key((str, int, float), "wen-yu",
                    "Umf source: 'wen-yu' or 'ergun' correlation, or a measured value in m/s"),
-        "voidage_mf": Key(NUM, 0.40, "bed voidage at minimum fluidization (Ergun only)", "-",
-                          gt=0, lt=1),
+        "voidage_mf": Key((str, int, float), "bed",
+                          "bed voidage at minimum fluidization (Ergun only)", "-",
+                          gt=0, lt=1, choices=("bed",)),
         "sphericity": Key(NUM, 1.0, "particle sphericity (Ergun only)", "-", gt=0, max=1),
     }),
     "vibration": Section(doc="vertical vibration of the container, z(t) = A sin(2 pi f t + phase)",
@@ -114,6 +121,14 @@ SCHEMA: dict[str, Section] = {
         "phase": Key(NUM, 0.0, "phase of the displacement", "rad"),
         "start": Key(NUM, 0.0, "time at which the motion starts", "s", min=0),
         "ramp_periods": Key(NUM, 0.0, "amplitude ramps linearly over this many periods", "-", min=0),
+        "table": Key((str,), None, "shaker-table signal instead of the sine: a two-column text file "
+                     "'t value' (path relative to the parameter file), copied to constant/", ""),
+        "table_quantity": Key((str,), None, "what the table's second column is, along direction "
+                              "(default displacement [m]; acceleration [m/s^2])",
+                              choices=("displacement", "acceleration")),
+        "table_beyond": Key((str,), None, "motion after the last sample: clamp (default, hold the "
+                            "end values), repeat (the signal is periodic) or error (refuse a run "
+                            "longer than the table)", choices=("clamp", "repeat", "error")),
     }),
     "inlet_oscillation": Section(optional=True,
                                  doc="optional gas-flow oscillation at the inlet, "
@@ -133,6 +148,10 @@ SCHEMA: dict[str, Section] = {
         "alpha_min_friction": Key(NUM, 0.5, "solids fraction where friction starts "
                                   "(kineticTheory alphaMinFriction)", "-", gt=0, lt=1),
         "coefficients": Key((dict,), {}, "entries of <model>Coeffs (override the model defaults)"),
+        "pressure_gradient": Key((str,), "implicit", "frictional-pressure gradient in "
+                                 "vibratedTwoPhaseEulerFoam: 'implicit' (pPrime grad(alpha) only, "
+                                 "as upstream) or 'explicit' (adds the strain-rate part of "
+                                 "grad(P_f))", choices=("implicit", "explicit")),
     }),
     "mesh": Section(doc="uniform hexahedral mesh", keys={
         "cell_size": Key((str, int, float), "4 mm",
@@ -164,6 +183,36 @@ SCHEMA: dict[str, Section] = {
                            "(libvibroBedFunctionObjects)"),
         "analyse": Key((bool,), True, "Allrun ends with 'vibrobed analyse' when it is installed"),
     }),
+    "dem": Section(optional=True, absent="left out, a CFD-DEM case takes these defaults; "
+                   "a two-fluid case drops it",
+                   doc="what only CFD-DEM needs (case.solver = 'cfd-dem': vibratedCfdDemFoam "
+                       "+ LIGGGHTS)", keys={
+        "coarse_graining": Key(NUM, 4.0, "parcel diameter / d_p (a parcel stands for cg^3 "
+                               "particles; the drag uses d_p)", "-", min=1, max=20),
+        "youngs_modulus": Key(NUM, 5e6, "Young's modulus of the (softened) contacts", "Pa", gt=0),
+        "poisson": Key(NUM, 0.3, "Poisson's ratio", "-", min=0, lt=0.5),
+        "restitution": Key(NUM, None, "coefficient of restitution (default: particles.restitution)",
+                           "-", gt=0, max=1),
+        "friction": Key(NUM, 0.5, "particle-particle friction coefficient", "-", min=0),
+        "wall_friction": Key(NUM, 0.0, "particle-wall friction coefficient", "-", min=0),
+        "rayleigh_fraction": Key(NUM, 0.2, "largest DEM time step / Rayleigh time of a parcel "
+                                 "(also the solver's guard)", "-", gt=0, max=0.5),
+        "coupling_interval": Key((int,), 50, "DEM steps per CFD step", "-", min=1),
+        "void_fraction": Key((str,), "divided", "void-fraction model",
+                             choices=("divided", "centre")),
+        "smoothing_passes": Key((int,), 0, "void-fraction smoothing passes (divided)", "-", min=0),
+        "drag": Key((str,), "GidaspowErgunWenYu", "drag law",
+                    choices=("GidaspowErgunWenYu", "DiFelice", "Beetstra")),
+        "thickness_parcels": Key(NUM, None, "slab thickness in parcel diameters (replaces "
+                                 "bed.thickness; default: bed.thickness)", "-", min=1),
+        "lattice_spacing": Key(NUM, 1.02, "the bed is inserted on a simple-cubic lattice of this "
+                               "spacing (parcel diameters) holding the solids of alpha_init below "
+                               "h0; it settles during settling_time", "-", min=1, max=2),
+        "settling_time": Key(NUM, 0.1, "time for the inserted bed to settle: the vibration must "
+                             "not start before it", "s", min=0),
+        "dumps_per_period": Key((int,), 8, "LIGGGHTS particle VTK dumps per period (0 = none)",
+                                "-", min=0),
+    }),
 }
 
 
@@ -179,7 +228,7 @@ def markdown_reference() -> str:
     """The schema as a Markdown reference (docs/cases/parameters.md body)."""
     out: list[str] = []
     for name, sec in SCHEMA.items():
-        opt = " (optional section: leave it out to switch the feature off)" if sec.optional else ""
+        opt = f" (optional section: {sec.absent})" if sec.optional else ""
         out.append(f"### `[{name}]` — {sec.doc}{opt}\n")
         out.append("| key | type | default | unit | allowed | meaning |")
         out.append("|---|---|---|---|---|---|")

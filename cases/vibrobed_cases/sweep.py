@@ -109,7 +109,7 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None) -> Sweep:
         name = "_".join(_label(labels[k], v) for k, v in point.items())
         sets = fixed + [f"{k}={_tomlvalue(v)}" for k, v in point.items()]
         try:
-            params = from_raw(base_raw, sets, f"{base} ({name})")
+            params = from_raw(base_raw, sets, f"{base} ({name})", base.parent)
         except ParamError as err:
             problems.extend(f"[{name}] {p}" for p in err.problems)
             continue

@@ -33,6 +33,8 @@ BAD = {
                        ["Entry 'delta' = -0.01", "out of range"]),
     "exponent_negative": ("GuoBoyce", 0.5, 0.63, "GuoBoyceCoeffs { phi 28.5; schaefferExponent -10; }", [],
                           ["Entry 'schaefferExponent' = -10"]),
+    "strainRate_unknown": ("GuoBoyce", 0.5, 0.63, "GuoBoyceCoeffs { phi 28.5; strainRate staggered; }",
+                           [], ["Entry 'strainRate' = staggered", "cellCentred", "faceAveraged"]),
     "negative_d": ("SrivastavaSundaresan", 0.5, 0.63, GOOD["SrivastavaSundaresan"], ["-d", "-2.38e-4"],
                    ["particle diameter d", "must be positive", "phaseProperties"]),
 }

@@ -144,3 +144,23 @@ def test_theta_from_registry_and_warning(foam_env, tmp_path):
     assert log.count("Theta.particles not found") == 1
     # Theta reduces X under dilation, so P_f is larger with it
     assert np.all(with_theta["Pf"] > without["Pf"])
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_face_averaged_strain_rate_equals_cell_centred_on_a_linear_field(foam_env, tmp_path, model):
+    """strainRate faceAveraged measures S:S on the faces; for the probe's linear velocity field
+    (the same gradient in every cell and on every face) it must give the cell-centred values."""
+    coeffs = {"GuoBoyce": "phi 28.5;", "SrivastavaSundaresan": "Fr 0.05; r 2; s 5; phi 28.5;",
+              "SchaefferAlphaMax": "phi 28.5;"}[model]
+    dict_file = tmp_path / "modelDict"
+    dict_file.write_text(f"frictionalStressModel {model};\nalphaMax {A_MAX};\n"
+                         f"alphaMinFriction {A_MINF};\n"
+                         f"{model}Coeffs {{ {coeffs} strainRate faceAveraged; }}\n")
+    gamma_dot, div_u, Theta = STRAIN_STATES["dilation"]
+    G = ref.gradient(gamma_dot, div_u)
+    alphas = [0.52, 0.58, 0.6, 0.625, 0.635]
+    got, _ = run_app(foam_env, tmp_path, model, alphas, G, Theta, ["-dict", str(dict_file)])
+    s = ref.state(G, Theta, D_P, RHO_P)
+    for key in ("Pc", "Pf", "PfPrime"):
+        want = np.array([ref.values(model, a, s, A_MINF, A_MAX)[key] for a in alphas])
+        np.testing.assert_allclose(got[key], want, rtol=1e-8, atol=1e-300, err_msg=key)

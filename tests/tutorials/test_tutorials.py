@@ -41,7 +41,13 @@ def test_tutorials_are_the_advertised_scenes():
     free = load(TUTORIALS / "freeBubbling2D" / "params.toml")
     assert vib.values["vibration"]["frequency"] == 5.0
     assert vib.values["vibration"]["amplitude"] == 4.5e-3
-    assert vib.resolved["U_Umf"] == 1.4 and vib.resolved["frameMotion"] == "sinusoidal"
+    assert vib.resolved["frameMotion"] == "sinusoidal"
+    # the operating point of docs/reports/validation.md: U = 0.15 m/s, the lowest tried gas flow
+    # at which this two-fluid bed bubbles, over the Umf measured in the solver (vibrobed-case umf)
+    assert vib.resolved["Umf_source"] == "measured value"
+    assert vib.values["flow"]["Umf"] == pytest.approx(0.0448, rel=0.02)
+    assert vib.resolved["U"] == pytest.approx(0.15, rel=0.01)
+    assert vib.values["bed"]["h0"] == 0.1 and vib.values["bed"]["width"] == 0.2
     assert vib.values["friction"]["model"] == "GuoBoyce"
     assert free.resolved["frameMotion"] == "none"
     # the same bed otherwise

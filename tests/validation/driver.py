@@ -23,7 +23,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 SCENES = HERE / "scenes.toml"
 DONE = ".vibrobed-validate-done"
-ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "onset", "stock", "dem", "theory")
+ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "explicit", "dem", "theory")
 _print_lock = threading.Lock()
 
 
@@ -53,6 +53,19 @@ class Run:
 
 def _fmt(x: float) -> str:
     return f"{x:g}"
+
+
+def operating_point(spec: dict) -> dict:
+    """The model's U/Umf of the paper's structured (1.37) and SS-only (1.25) conditions."""
+    common = spec.get("common", {})
+    op = dict(spec.get("operating_point", {}))
+    ss = spec.get("scene", {}).get("ss125", {}).get("set", {})
+    op.setdefault("paper_U_Umf", 1.37)
+    op.setdefault("paper_U_Umf_ss", 1.25)
+    op["U_Umf"] = float(common.get("flow.U_Umf", op["paper_U_Umf"]))
+    op["U_Umf_ss"] = float(ss.get("flow.U_Umf", op["paper_U_Umf_ss"]))
+    op["Umf"] = common.get("flow.Umf", "wen-yu")
+    return op
 
 
 def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
@@ -104,6 +117,8 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                     u = float(ov.get("flow.U_Umf", 1.4))
                     name = (f"{model}_{_fmt(cell)}mm_U{_fmt(u)}_f{_fmt(f)}_A{_fmt(a * 1e3)}"
                             f"_T{_fmt(periods)}")
+                    if ov.get("friction.pressure_gradient", "implicit") != "implicit":
+                        name += f"_gradPf{ov['friction.pressure_gradient']}"
                     r = Run(name=name, kind="tfm", overrides=ov, model=model, cell_mm=cell,
                             U_Umf=u, frequency=f, amplitude=a, end_periods=periods)
                     runs.setdefault(name, r).scenes.append(sname)
@@ -321,8 +336,9 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 segment.append(r)
     records = [collect(r, runs_dir) for r in runs]
-    out = {"profile": profile,
-           "profile_settings": tomllib.loads(args.scenes_file.read_text())["profile"][profile],
+    spec = tomllib.loads(args.scenes_file.read_text())
+    out = {"profile": profile, "profile_settings": spec["profile"][profile],
+           "operating_point": operating_point(spec),
            "scenes": args.scenes, "runs_dir": str(runs_dir), "runs": records}
     (runs_dir / "runs.json").write_text(json.dumps(out, indent=1))
     say(f"vibrobed-validate: {sum(r['done'] for r in records)}/{len(records)} runs finished; "

@@ -152,6 +152,29 @@ def _fine(r: dict) -> str:
     return f"{r['err_fine'] * 100:.2f} %"
 
 
+def _operating_point_text(op: dict) -> str:
+    """How the paper's U/Umf maps onto the model's (scenes.toml [operating_point])."""
+    if op.get("U") and op.get("measured_Umf"):
+        u, umf = float(op["U"]), float(op["measured_Umf"])
+        u_ss = u * op["U_Umf_ss"] / op["U_Umf"]
+        text = (f"Gas flow: the paper's structured condition U/Umf = {op['paper_U_Umf']:g} is run "
+                f"at U = {u:.3f} m/s = {u / umf:.2f} × the Umf measured in the solver "
+                f"({umf:g} m/s, `vibrobed-case umf`); Srivastava–Sundaresan's U/Umf = "
+                f"{op['paper_U_Umf_ss']:g} at {u_ss:.3f} m/s. Run labels give U/Umf over the "
+                f"Ergun Umf at voidage 1 − α_init ({u / op['U_Umf']:.4f} m/s), the way the runs "
+                "state the velocity.")
+    else:
+        umf = op["Umf"]
+        src = (f"Umf = {umf:g} m/s (measured in the solver)" if isinstance(umf, (int, float))
+               else f"Umf from the {umf} correlation")
+        text = (f"Gas flow: {src}; the paper's structured condition U/Umf = {op['paper_U_Umf']:g} "
+                f"is run at U/Umf = {op['U_Umf']:g}, Srivastava–Sundaresan's U/Umf = "
+                f"{op['paper_U_Umf_ss']:g} at {op['U_Umf_ss']:g}.")
+    if op.get("note"):
+        text += " " + op["note"].strip()
+    return text
+
+
 def run_label(r: dict) -> str:
     extra = "" if r.get("application", "vibratedTwoPhaseEulerFoam") == "vibratedTwoPhaseEulerFoam" \
         else f" ({r['application']})"
@@ -170,7 +193,8 @@ def _sweep(pts: list[dict]) -> dict:
             "peak_frequency": peak[0], "peak_r2T": peak[1]}
 
 
-def fig_frequency(runs: list[dict], th: dict, path: Path, primary_cell: float) -> dict | None:
+def fig_frequency(runs: list[dict], th: dict, path: Path, primary_cell: float,
+                  u_umf: float = 1.37) -> dict | None:
     """r(2T), r(T) against f, one series per cell size; the primary sweep is the finest."""
     pts = list(runs)
     if not pts:
@@ -197,7 +221,7 @@ def fig_frequency(runs: list[dict], th: dict, path: Path, primary_cell: float) -
         ax.axvline(frc, color="tab:green", lw=0.8, ls="-.", label=f"f_r,c* Eq. 2 {frc:.2f} Hz")
     ax.set_xlabel("vibration frequency f [Hz]")
     ax.set_ylabel("correlation coefficient")
-    ax.set_title("frequency sweep (GuoBoyce, A = 4.5 mm, U/Umf 1.37)")
+    ax.set_title(f"frequency sweep (GuoBoyce, A = 4.5 mm, U/Umf {u_umf:g})")
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -301,6 +325,9 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     figdir.mkdir(parents=True, exist_ok=True)
     prof = data["profile"]
     ps = data["profile_settings"]
+    op = data.get("operating_point") or {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": "wen-yu",
+                                         "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25}
+    u_main, u_ss = op["U_Umf"], op["U_Umf_ss"]
     mach = machine()
     th = theory()
     runs = data["runs"]
@@ -330,9 +357,10 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                  "parts": {"u_b": e_u, "lambda_V": e_l}}
     dem = next((r for r in done if r["kind"] == "dem"), None)
 
-    def find(model, cell, U=1.37, f=5.0, A=4.5e-3):
+    def find(model, cell, U=u_main, f=5.0, A=4.5e-3):
         for r in done:
             if (r["kind"] == "tfm" and r["model"] == model and r["cell_mm"] == cell
+                    and r["scenes"] != ["explicit"]
                     and abs(r["U_Umf"] - U) < 1e-9 and abs(r["frequency"] - f) < 1e-9
                     and abs(r["amplitude"] - A) < 1e-9):
                 return r
@@ -340,8 +368,8 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
 
     # SPEC 3.4 table: every model at the ladder's finest cell and at each finer extra cell
     table_cells = sorted({finest_cell, *ps.get("extra_cells", [])}, reverse=True)
-    specs = (("SchaefferAlphaMax", 1.37), ("SrivastavaSundaresan", 1.25),
-             ("SrivastavaSundaresan", 1.37), ("GuoBoyce", 1.37))
+    specs = (("SchaefferAlphaMax", u_main), ("SrivastavaSundaresan", u_ss),
+             ("SrivastavaSundaresan", u_main), ("GuoBoyce", u_main))
     model_rows = [x for c in table_cells for x in (find(mo, c, U=u) for mo, u in specs) if x]
     if not model_rows:          # nothing at the finest sizes yet: the finest that finished
         for mo, u in specs:
@@ -349,7 +377,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                      None)
             if x:
                 model_rows.append(x)
-    common = [c for c in sorted(table_cells) if all(find(mo, c) for mo, u in specs if u == 1.37)]
+    common = [c for c in sorted(table_cells) if all(find(mo, c) for mo, u in specs if u == u_main)]
     fig_cell = common[0] if common else (model_rows[0]["cell_mm"] if model_rows else None)
     fig_rows = [r for r in model_rows if r["cell_mm"] == fig_cell]
     pairs = []
@@ -372,7 +400,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
         if five and five not in freq_runs:
             freq_runs.append(five)
     fcell = ps.get("frequency_cell", ref_cell)
-    freq = fig_frequency(freq_runs, th, figdir / "validation-frequency.png", fcell)
+    freq = fig_frequency(freq_runs, th, figdir / "validation-frequency.png", fcell, u_main)
     if freq:
         figs["frequency"] = "figures/validation-frequency.png"
     for r in model_rows + [x for x in (free, dem) if x]:
@@ -396,7 +424,8 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
              if ps.get("extra_cells") else "") + ", "
           f"{ps['end_periods']:g} periods simulated ({ps['end_periods'] / 5:g} s at 5 Hz), "
           f"first {ps['spin_up_periods']:g} periods not correlated; 2D bed 0.20 × 0.35 m, "
-          "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, Wen–Yu Umf, phi = 28.5°, 1 rank per run."
+          "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, phi = 28.5°, 1 rank per run. "
+          + _operating_point_text(op)
           + (" This is the **quick ladder** for a shared 2-core machine: short runs, coarse "
              "meshes (a 20 mm bubble would be 2–5 cells wide), few correlated pairs — read every number below "
              "as a coarse-mesh, short-time result." if prof == "quick" else ""), "",
@@ -443,7 +472,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     for fr, vb in pairs:
         rf, rv = fr["m"]["r2T"], vb["m"]["r2T"]
         ratio = (rv / rf) if (rf and rv and rf > 0) else None
-        L += [f"GuoBoyce, {fr['cell_mm']:g} mm, U/Umf 1.37: vibrated r(2T) = "
+        L += [f"GuoBoyce, {fr['cell_mm']:g} mm, U/Umf {u_main:g}: vibrated r(2T) = "
               f"{_f(rv, 1, 3, sd=vb['m']['r2T_sd'])}, r(T) = {_f(vb['m']['r1T'], 1, 3)}; free bubbling r(2T) = "
               f"{_f(rf, 1, 3, sd=fr['m']['r2T_sd'])}, r(T) = {_f(fr['m']['r1T'], 1, 3)}; ratio vibrated/free = "
               f"{_f(ratio)} (paper: ≈ 10). D_b free {_f(fr['m']['D_b'], 1e3, 1)} mm, vibrated "
@@ -482,25 +511,31 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
             L += [f"![frequency]({figs['frequency']})", ""]
     else:
         L += ["(no frequency runs finished)", ""]
-    onset = sorted((r for r in done if "onset" in r["scenes"] or "stock" in r["scenes"]),
-                   key=lambda r: (r["U_Umf"], r["model"]))
-    if onset:
-        L += ["## 3b. Diagnostics: a higher gas flow (scene `onset`), the stock solver (`stock`)", "",
-              "| run | r(2T) | r(T) | D_b mm | u_b m/s | bubbles/frame | verdict | wall s |",
-              "|---|---|---|---|---|---|---|---|"]
-        for r in onset:
-            m = r["m"]
-            L.append(f"| {run_label(r)} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | {_f(m['r1T'], 1, 3)} | "
-                     f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} | {_f(m['u_b'])} | "
-                     f"{_f(m['per_frame'], 1, 1)} | {r['verdict']} | {_f(r['clock_s'], 1, 0)} |")
-            if r.get("snapshot_figure") is None:
-                snap = Path(r["analysis_dir"]) / "snapshots.png"
-                if snap.is_file():
-                    tag = r["name"].replace(".", "p")
-                    shutil.copy(snap, figdir / f"snapshots-{tag}.png")
-                    r["snapshot_figure"] = f"figures/snapshots-{tag}.png"
-        L += [""] + [f"Snapshots {run_label(r)}: ![snap]({r['snapshot_figure']})"
-                     for r in onset if r.get("snapshot_figure")] + [""]
+    expl = [r for r in done if "explicit" in r["scenes"]]
+    if expl:
+        L += ["## 3b. Explicit strain-rate part of ∇P_f (SPEC §3.3 end; issue: solver option "
+              "`frictionalPressureGradient explicit`)", "",
+              "| run | ∇P_f | r(2T) | r(T) | r(2T)−r(T) | D_b mm | u_b m/s | λ_H mm | "
+              "bubbles/row | verdict | wall s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for r in expl:
+            base = find(r["model"], r["cell_mm"])
+            for lab, x in (("implicit (pPrime ∇α)", base), ("explicit", r)):
+                if x is None:
+                    continue
+                m = x["m"]
+                dr = (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) \
+                    else None
+                L.append(f"| {run_label(x)} | {lab} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
+                         f"{_f(m['r1T'], 1, 3)} | {_f(dr, 1, 3)} | "
+                         f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} | {_f(m['u_b'])} | "
+                         f"{_f(m['lambda_H'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
+                         f"{x['verdict']} | {_f(x['clock_s'], 1, 0)} |")
+            snap = Path(r["analysis_dir"]) / "snapshots.png"
+            if snap.is_file():
+                tag = r["name"].replace(".", "p")
+                shutil.copy(snap, figdir / f"snapshots-{tag}.png")
+                L += ["", f"Snapshots, explicit ∇P_f: ![snap](figures/snapshots-{tag}.png)"]
+        L += [""]
     L += ["## 4. CFD-DEM, reduced tutorial (tutorials/vibratedCfdDemFoam/vibratedBed2D)", ""]
     if dem:
         m = dem["m"]
@@ -527,14 +562,13 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
               f"{_f(tv.get('f_r_star_bed'))} Hz, f_r,c* (h_1,c = 44 mm) = {_f(tv.get('f_rc_star'))} Hz.",
               ""]
     L += ["## 6. Where the toolkit matches the paper and where it does not", ""]
-    L += _statements(model_rows, free, vib, freq, dem, th_pt, tv)
+    L += _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss)
     if notes.is_file():
         L += ["", "## 7. Notes and figure descriptions (tests/validation/" + notes.name + ")", "",
               notes.read_text().strip(), ""]
     L += ["", "## All runs", "",
           "Solver build = modification time (UTC) of the solver executable when the run started "
-          "(recorded from the `onset`/`frequency`/`dem` runs on; the earlier runs all started "
-          "before 21:29 UTC, when the executable was still the 20:29:50 UTC build).", "",
+          "when the run started.", "",
           "| run | scenes | cells | simulated s | solver clock s | "
           "cpu s | clock s per simulated s | finished | solver build | done |",
           "|---|---|---|---|---|---|---|---|---|---|"]
@@ -553,7 +587,8 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                     "License: GPL-3.0-or-later -->",
                     "# Error against run time", "",
                     f"**Profile `{prof}`**: scene = SPEC §3.4 conditions (the §1 operating point "
-                    "with U/Umf = 1.37 instead of 1.4, so the ladder shares its runs with the model "
+                    f"at U/Umf {u_main:g} (paper 1.37; see validation.md for the mapping), so the "
+                    "ladder shares its runs with the model "
                     f"comparison), {ps['end_periods']:g} periods, spin-up {ps['spin_up_periods']:g}, "
                     f"1 rank per run, two runs at a time under `nice -n 10` on {mach['nproc']} shared "
                     f"cores ({mach['cpu_model']}), commit `{mach['commit']}`. Wall time = the "
@@ -611,14 +646,14 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
           f"{report_dir / 'error-vs-runtime.md'}, {report_dir / 'validation.json'}")
 
 
-def _statements(model_rows, free, vib, freq, dem, th_pt, tv) -> list[str]:
+def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> list[str]:
     S: list[str] = []
     want = {"SchaefferAlphaMax": "no rows", "GuoBoyce": "rows"}
     for r in model_rows:
         m = r["m"]
         exp = want.get(r["model"])
         if r["model"] == "SrivastavaSundaresan":
-            exp = "rows" if abs(r["U_Umf"] - 1.25) < 1e-9 else "no rows"
+            exp = "rows" if abs(r["U_Umf"] - u_ss) < 1e-9 else "no rows"
         if r["verdict"] == exp:
             agree = "matches"
         elif exp == "no rows" and r["verdict"] == "no bubbles":

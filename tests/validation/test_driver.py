@@ -10,6 +10,7 @@ _spec = importlib.util.spec_from_file_location("vibrobed_validation_driver", HER
 drv = importlib.util.module_from_spec(_spec)
 sys.modules[_spec.name] = drv
 _spec.loader.exec_module(drv)
+OP = drv.operating_point(drv.tomllib.loads(drv.SCENES.read_text()))
 
 
 def test_quick_ladder_has_three_cells_per_model():
@@ -19,27 +20,34 @@ def test_quick_ladder_has_three_cells_per_model():
         by_model.setdefault(r.model, set()).add(r.cell_mm)
     assert set(by_model) == {"SchaefferAlphaMax", "SrivastavaSundaresan", "GuoBoyce"}
     assert all(len(c) >= 3 for c in by_model.values())
-    assert all(r.U_Umf == 1.37 and r.overrides["run.ranks"] == 1 for r in runs)
+    assert all(r.U_Umf == OP["U_Umf"] and r.overrides["run.ranks"] == 1 for r in runs)
+
+
+def test_operating_point_maps_both_paper_conditions():
+    # the SS condition keeps the paper's ratio 1.25/1.37 to the main one
+    assert OP["paper_U_Umf"] == 1.37 and OP["paper_U_Umf_ss"] == 1.25
+    assert OP["U_Umf_ss"] / OP["U_Umf"] == __import__("pytest").approx(1.25 / 1.37, rel=0.01)
 
 
 def test_shared_runs_appear_once():
     runs = drv.expand(drv.SCENES, "quick", ["ladder", "frequency", "free", "ss125", "fine", "dem"])
     names = [r.name for r in runs]
     assert len(names) == len(set(names))
-    # the sweep brackets 5 Hz; its 5 Hz point is the fine rung's run at the same cell (the report
+    # the sweep brackets 5 Hz; its 5 Hz point is the ladder's run at the same cell (the report
     # joins them), so no second 5 Hz run exists at that cell
     sweep = [r for r in runs if "frequency" in r.scenes]
     fs = sorted(r.frequency for r in sweep)
     assert fs[0] < 5.0 < fs[-1]
     cell = sweep[0].cell_mm
     five = [r for r in runs if r.model == "GuoBoyce" and r.frequency == 5.0 and r.amplitude > 0
-            and r.cell_mm == cell and r.U_Umf == 1.37]
-    assert len(five) == 1 and "fine" in five[0].scenes
+            and r.cell_mm == cell and r.U_Umf == OP["U_Umf"]
+            and "explicit" not in r.scenes]
+    assert len(five) == 1 and "ladder" in five[0].scenes
     free = [r for r in runs if r.amplitude == 0.0]
     assert free and all("free" in r.scenes for r in free)
     assert runs[-1].kind == "dem"            # the two-rank run goes last
     ss = [r for r in runs if "ss125" in r.scenes]
-    assert ss and all(r.U_Umf == 1.25 and r.model == "SrivastavaSundaresan" for r in ss)
+    assert ss and all(r.U_Umf == OP["U_Umf_ss"] and r.model == "SrivastavaSundaresan" for r in ss)
 
 
 def test_full_profile_is_finer_and_longer():

@@ -50,6 +50,7 @@ Usage
             schaefferExponent   10;     // optional, default 10
             nCompaction         1.03;   // optional, default 1.03
             muMax               100;    // [Pa s] optional, default 100
+            strainRate          cellCentred; // or faceAveraged, optional
         }
     \endverbatim
     } } and in system/controlDict: libs ("libvibroBedFrictionalStressModels.so");

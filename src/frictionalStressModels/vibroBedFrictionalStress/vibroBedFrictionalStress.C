@@ -5,6 +5,9 @@
 
 #include "vibroBedFrictionalStress.H"
 #include "fvcGrad.H"
+#include "fvcSnGrad.H"
+#include "fvcAverage.H"
+#include "surfaceInterpolate.H"
 #include "unitConversion.H"
 #include "mathematicalConstants.H"
 
@@ -66,6 +69,69 @@ readCommon()
         dimDynamicViscosity,
         readChecked(coeffDict_, "muMax", 0, VGREAT, false, 100)
     );
+
+    const word rate
+    (
+        coeffDict_.getOrDefault<word>("strainRate", "cellCentred")
+    );
+    if (rate == "cellCentred")
+    {
+        faceAveragedStrainRate_ = false;
+    }
+    else if (rate == "faceAveraged")
+    {
+        faceAveragedStrainRate_ = true;
+    }
+    else
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "Entry 'strainRate' = " << rate << " in dictionary "
+            << coeffDict_.name() << " is not known; valid choices are"
+            << " cellCentred (default) and faceAveraged" << nl
+            << exit(FatalIOError);
+    }
+}
+
+
+Foam::tmp<Foam::volSymmTensorField>
+Foam::kineticTheoryModels::frictionalStressModels::vibroBedFrictionalStress::
+faceAveragedD
+(
+    const volVectorField& U,
+    const volSymmTensorField& Dcell
+)
+{
+    const fvMesh& mesh = U.mesh();
+
+    // Face gradient: interpolated cell gradient, normal part made compact
+    const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
+    surfaceTensorField gradUf(fvc::interpolate(fvc::grad(U)));
+    gradUf += nf*(fvc::snGrad(U) - (nf & gradUf));
+
+    const surfaceSymmTensorField Sf(dev(symm(gradUf)));
+    const volScalarField SSface(fvc::average(Sf && Sf));
+
+    // Rebuild a tensor with the cell trace and the face-averaged S:S: keep
+    // the cell deviator's direction where it has one, a pure shear else
+    tmp<volSymmTensorField> tD(new volSymmTensorField("Dface", Dcell));
+    volSymmTensorField& D = tD.ref();
+    const symmTensor shear(0, sqrt(0.5), 0, 0, 0, 0);
+
+    symmTensorField& Di = D.primitiveFieldRef();
+    const scalarField& SSi = SSface.primitiveField();
+    forAll(Di, i)
+    {
+        const symmTensor S(dev(Dcell[i]));
+        const scalar SScell = S && S;
+        const scalar SSf = max(SSi[i], scalar(0));
+        const symmTensor Snew =
+            SScell > SMALL*max(SSf, SMALL)
+          ? S*sqrt(SSf/SScell)
+          : shear*sqrt(SSf);
+        Di[i] = Snew + (tr(Dcell[i])/3)*symmTensor::I;
+    }
+
+    return tD;
 }
 
 
@@ -194,7 +260,8 @@ vibroBedFrictionalStress
     phi_(0),
     nCompaction_(1.03),
     muMax_("muMax", dimDynamicViscosity, 100),
-    ThetaWarned_(false)
+    ThetaWarned_(false),
+    faceAveragedStrainRate_(false)
 {
     readCommon();
 }
@@ -379,6 +446,10 @@ field
     else
     {
         tD = symm(fvc::grad(phase.U()));
+    }
+    if (faceAveragedStrainRate_)
+    {
+        tD = faceAveragedD(phase.U(), tD());
     }
     const volSymmTensorField& D = tD();
 

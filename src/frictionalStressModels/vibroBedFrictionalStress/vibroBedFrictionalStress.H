@@ -35,6 +35,18 @@ Description
 
     Denominators are floored: zeta and gammaDot at 1e-12 1/s.
 
+    Strain rate (optional entry strainRate of <Model>Coeffs):
+      - cellCentred (default): S:S from the cell-centred gradient
+        symm(fvc::grad(U)), as kineticTheory computes it.
+      - faceAveraged: S:S evaluated on every face from the face gradient
+        (interpolated cell gradient with its normal part replaced by the
+        compact snGrad(U)) and area-averaged to the cell; div(U) stays
+        cell-centred.  A cell-to-cell (odd-even) oscillation of U has a zero
+        central-difference gradient, so the cell-centred shear rate cannot
+        see it and a shear-rate-dependent model (Guo-Boyce: P_c ~ gammaDot^2,
+        mu_f ~ gammaDot) gives it neither pressure nor viscosity; the face
+        average measures it, as a staggered-grid code (MFiX) does.
+
 SourceFiles
     vibroBedFrictionalStress.C
 \*---------------------------------------------------------------------------*/
@@ -112,6 +124,9 @@ protected:
         //- Theta-missing warning issued
         mutable bool ThetaWarned_;
 
+        //- Strain-rate evaluation: false = cellCentred, true = faceAveraged
+        bool faceAveragedStrainRate_;
+
 
     // Protected member functions
 
@@ -145,6 +160,14 @@ protected:
 
         //- Check the limits found in kineticTheoryCoeffs, if present
         void checkDictAlphaLimits() const;
+
+        //- Cell tensor with tr = tr(Dcell) and S:S = the face-area average
+        //  of the face S:S of U (only these two invariants are used)
+        static tmp<volSymmTensorField> faceAveragedD
+        (
+            const volVectorField& U,
+            const volSymmTensorField& Dcell
+        );
 
         //- Critical-state pressure and its derivative [Pa]
         virtual void criticalPressure
