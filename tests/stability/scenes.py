@@ -4,7 +4,8 @@ Each two-fluid scene is a base parameter file (``tests/stability/base.toml`` for
 8 x 16 cell scenes, ``cases/examples/vibratedBed.toml`` for the full ones) plus ``--set``
 overrides of ``vibrobed-case new``; a few scenes the generator refuses on purpose (alpha_init
 above alpha_max, U = 0) get one documented edit of the generated case.  The CFD-DEM scenes are
-written with tests/cfdDem/cfddem_case.py (the generator has no CFD-DEM template yet).
+written with tests/cfdDem/cfddem_case.py (the generator has no CFD-DEM template yet).  Every
+scene runs decomposed on DEFAULT_RANKS (2) MPI ranks unless a caller asks for another count.
 
 A run is classified from its outputs only:
   survived        reached endTime; no NaN/Inf in the log or the final fields;
@@ -24,6 +25,7 @@ import math
 import os
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -41,6 +43,11 @@ FULL_BASE = REPO / "cases" / "examples" / "vibratedBed.toml"
 
 MODELS = ("GuoBoyce", "SrivastavaSundaresan", "SchaefferAlphaMax")
 
+# Every scene runs on this many MPI ranks unless told otherwise (reduced and full size; two-fluid
+# scenes: decomposePar into side-by-side columns, 4 x 16 cells per rank in the reduced bed;
+# CFD-DEM scenes: 1 x 2 x 1 along the height, tests/cfdDem/cfddem_case.py's decomposeParDict).
+DEFAULT_RANKS = 2
+
 # --- stated tolerances of the checks -------------------------------------------------------
 ALPHA_EXCESS = 0.01       # alpha may exceed max(alpha_max, alpha_0) by this much
 ALPHA_UNDERSHOOT = 1e-6   # alpha may dip below 0 by this much (solver round-off)
@@ -52,6 +59,7 @@ SURVIVED, STOPPED, FAILED = "survived", "stopped clearly", "failed"
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?nan|[-+]?inf"
 _NONFINITE = re.compile(r"(?<![A-Za-z_])[-+]?(nan|inf|infinity)(?![A-Za-z_])", re.I)
 _FATAL = re.compile(r"--> FOAM FATAL (?:IO )?ERROR[^\n]*\n(.*?)(?:\n\s*\n|From )", re.S)
+_RANK_PREFIX = re.compile(r"^\[\d+\] ?", re.M)   # "[1] " before every line of a parallel error
 
 
 @dataclass
@@ -185,6 +193,7 @@ def _floats(pattern: str, text: str) -> np.ndarray:
 
 def fatal_message(log: str) -> str:
     """First line(s) of the FOAM FATAL / LIGGGHTS ERROR message, '' if there is none."""
+    log = _RANK_PREFIX.sub("", log)
     m = _FATAL.search(log)
     if m:
         return " ".join(m.group(1).split())[:600]
@@ -204,21 +213,31 @@ def read_bed_monitor(case: Path) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 8)
 
 
+def time_dirs(case: Path) -> list[Path]:
+    """Every time folder of the case and of its processor* folders (decomposed runs)."""
+    roots = [case] + sorted(case.glob("processor*"))
+    out = []
+    for root in roots:
+        for tdir in root.iterdir():
+            if not tdir.is_dir():
+                continue
+            try:
+                float(tdir.name)
+            except ValueError:
+                continue
+            out.append(tdir)
+    return out
+
+
 def nonfinite_in_fields(case: Path) -> list[str]:
-    """Names of written (ASCII) fields holding nan/inf, over all time folders."""
+    """Names of written (ASCII) fields holding nan/inf, over all time folders (and ranks)."""
     bad = []
-    for tdir in case.iterdir():
-        if not tdir.is_dir():
-            continue
-        try:
-            float(tdir.name)
-        except ValueError:
-            continue
+    for tdir in time_dirs(case):
         for f in tdir.iterdir():
             if f.is_file():
                 body = f.read_text(errors="replace").split("FoamFile", 1)[-1]
                 if _NONFINITE.search(body.split("}", 1)[-1]):
-                    bad.append(f"{tdir.name}/{f.name}")
+                    bad.append(str(f.relative_to(case)))
     return bad
 
 
@@ -265,7 +284,11 @@ def classify_tfm(case: Path, log: str, returncode: int, wall: float, alpha_limit
 
 # ----------------------------------------------------------------------- running
 def foam_env() -> dict[str, str]:
-    return dict(sourced_environment())
+    """The sourced OpenFOAM environment; MPI ranks waiting for a message yield their core (on
+    a shared 2-core machine a busy-polling rank starves its partner: measured 30x slower)."""
+    env = dict(sourced_environment())
+    env.setdefault("OMPI_MCA_mpi_yield_when_idle", "1")
+    return env
 
 
 def run_tfm(scene: Scene, model: str, workdir: Path, size: str = "reduced",
@@ -274,6 +297,8 @@ def run_tfm(scene: Scene, model: str, workdir: Path, size: str = "reduced",
     """Generate, run (Allrun) and classify one two-fluid scene."""
     env = foam_env()
     case = Path(workdir) / f"{scene.name}-{model}"
+    # a fresh folder: Allrun's RunFunctions skip every step whose log file is already there
+    shutil.rmtree(case, ignore_errors=True)
     gen = subprocess.run(generate_command(scene, model, case, size, ranks, end_periods),
                          env=env, capture_output=True, text=True)
     if gen.returncode != 0:
@@ -325,11 +350,13 @@ def read_internal(path: Path) -> np.ndarray:
 
 
 def _written_void_fractions(case: Path) -> np.ndarray:
-    """Every voidfraction value written at t > 0 (NaN if a file holds a non-number)."""
+    """Every voidfraction value written at t > 0, on every rank (NaN if a file holds a
+    non-number)."""
     vals = []
-    for f in case.glob("*/voidfraction"):
+    for tdir in time_dirs(case):
+        f = tdir / "voidfraction"
         try:
-            if float(f.parent.name) <= 0:
+            if float(tdir.name) <= 0 or not f.is_file():
                 continue
             vals.append(read_internal(f))
         except ValueError:
@@ -346,11 +373,12 @@ def _dem_atoms(case: Path) -> np.ndarray:
     return np.array([int(v) for v in vals])
 
 
-def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = 1,
+def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = DEFAULT_RANKS,
             timeout: float = 3600, nice: int = 10) -> Result:
     """Write, run and classify one CFD-DEM scene (particle count conservation as mass check)."""
     env = foam_env()
     spec = _dem_case(scene, size)
+    shutil.rmtree(Path(workdir) / scene.name, ignore_errors=True)
     case = spec.write(Path(workdir) / scene.name)
     ctrl = case / "system" / "controlDict"
     subprocess.run(["blockMesh"], cwd=case, env=env, capture_output=True, check=True)
@@ -413,8 +441,10 @@ def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = 1,
 def run_scene(name: str, model: str, workdir: Path, size: str = "reduced",
               ranks: int | None = None, end_periods: float | None = None) -> Result:
     scene = ALL_SCENES[name]
+    if ranks is None:
+        ranks = DEFAULT_RANKS
     if scene.dem:
-        return run_dem(scene, workdir, size, ranks or 1)
+        return run_dem(scene, workdir, size, ranks)
     return run_tfm(scene, model, workdir, size, ranks, end_periods)
 
 
@@ -424,13 +454,16 @@ def cells() -> list[tuple[str, str]]:
 
 
 # ----------------------------------------------------------------------- the table
-def write_table(results: list[Result], md: Path, command: str, size: str) -> None:
-    """docs/reports/stability.md (+ .json next to it)."""
+def write_table(results: list[Result], md: Path, command: str, size: str,
+                missing: list[tuple[str, str]] = (), end_periods: float | None = None) -> None:
+    """docs/reports/stability.md (+ .json next to it); ``missing`` cells are listed as not run."""
     md = Path(md)
     md.parent.mkdir(parents=True, exist_ok=True)
     data = {
         "command": command,
         "size": size,
+        "end_periods": end_periods,
+        "not_run": [list(c) for c in missing],
         "thresholds": {"alpha_excess": ALPHA_EXCESS, "alpha_undershoot": ALPHA_UNDERSHOOT,
                        "mass_rtol": MASS_RTOL, "dt_floor_fraction_of_maxDeltaT": DT_FLOOR},
         "scenes": {s.name: s.description for s in TFM_SCENES + DEM_SCENES},
@@ -458,7 +491,7 @@ def write_table(results: list[Result], md: Path, command: str, size: str) -> Non
         "(FOAM FATAL / LIGGGHTS ERROR) to count as *stopped clearly*.",
         "",
         f"Totals: {counts[SURVIVED]} survived, {counts[STOPPED]} stopped clearly, "
-        f"{counts[FAILED]} failed.",
+        f"{counts[FAILED]} failed" + (f", {len(missing)} not run." if missing else "."),
         "",
         "| scene | model | status | steps | sim. time [s] | wall [s] | min Δt [s] | max α | min α "
         "| mass error | ranks | note |",
@@ -470,6 +503,9 @@ def write_table(results: list[Result], md: Path, command: str, size: str) -> Non
             f"| {g(r.wall_time, '.1f')} | {g(r.min_dt, '.3g')} | {g(r.max_alpha, '.4f')} "
             f"| {g(r.min_alpha, '.2g')} | {g(r.mass_error, '.2g')} | {r.ranks} "
             f"| {r.reason.replace('|', '/')} |")
+    if missing:
+        lines += ["", "Not run yet (the command resumes with them): "
+                  + ", ".join(f"{s}/{m}" for s, m in missing) + "."]
     lines += ["", "## Scenes", ""]
     lines += [f"- `{s.name}`: {s.description}" for s in TFM_SCENES + DEM_SCENES]
     lines += ["", "For the CFD-DEM rows `max α` is 1 − min(ε) (the densest cell) and `min α` is "

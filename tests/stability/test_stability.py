@@ -1,6 +1,8 @@
 """vibroBed stability suite, reduced scenes (SPEC section 7): every scene x frictional model must
 survive (bounded alpha, solids mass kept, no NaN/Inf, time step above its floor) or stop with a
-message naming the cause.  The table of the last complete run is docs/reports/stability.md.
+message naming the cause.  Every scene runs decomposed on 2 MPI ranks (scenes.DEFAULT_RANKS);
+one test checks that the decomposition does not change the answer.  The table of the last
+complete run is docs/reports/stability.md.
 
 License: GPL-3.0-or-later
 """
@@ -13,7 +15,7 @@ import pytest
 
 import scenes
 
-pytestmark = pytest.mark.foam
+pytestmark = [pytest.mark.foam, pytest.mark.mpi]
 
 
 def _run(stability_results, tmp_path, scene, model, **kw):
@@ -31,6 +33,7 @@ def _run(stability_results, tmp_path, scene, model, **kw):
 @pytest.mark.parametrize("scene, model", scenes.cells(), ids=[f"{s}-{m}" for s, m in scenes.cells()])
 def test_scene_survives_or_stops_clearly(stability_results, tmp_path, scene, model):
     r = _run(stability_results, tmp_path, scene, model)
+    assert r.ranks == scenes.DEFAULT_RANKS
     assert r.status in (scenes.SURVIVED, scenes.STOPPED), f"{scene}/{model}: {r.reason}"
     if r.status == scenes.STOPPED:
         assert r.reason, "a stop must carry its FatalError text"
@@ -75,18 +78,42 @@ def test_dem_overlap_relaxes_and_escape_loses_every_particle(stability_results, 
     assert r.reason == "512 particles left, 0 remain" and r.mass_error == 0
 
 
+@pytest.mark.parametrize("model", ["GuoBoyce", "SrivastavaSundaresan"])
 def test_overpacked_bed_with_uncapped_friction_stops_naming_the_cause(stability_results,
-                                                                      tmp_path):
-    """GuoBoyce above alpha_max: the implicit solids-pressure solve diverges; the solver must say
-    so (checkAlphaBounds.H) instead of dying in the drag model with a floating-point exception."""
-    r = _run(stability_results, tmp_path, "overpacked", "GuoBoyce")
+                                                                      tmp_path, model):
+    """alpha_0 = 0.64 > alpha_max with a model whose critical pressure diverges at alpha_max
+    (P_f' = 5.1e9 Pa GuoBoyce, 3.7e9 Pa SrivastavaSundaresan there, all finite): the phase-fraction
+    solve leaves [0, 1) in the first step; the solver must say so (checkAlphaBounds.H) instead of
+    dying in the drag model with a floating-point exception."""
+    r = _run(stability_results, tmp_path, "overpacked", model)
     assert r.status == scenes.STOPPED, r.reason
+    assert r.steps == 1
     assert "alpha.particles left [0, 1)" in r.reason and "alphaMax 0.63" in r.reason
 
 
-@pytest.mark.mpi
-def test_liftoff_on_two_ranks(tmp_path):
-    r = scenes.run_scene("liftoff", "GuoBoyce", tmp_path, ranks=2, end_periods=0.3)
-    assert r.ranks == 2
+def test_guoboyce_bed_started_at_alpha_max_survives(tmp_path):
+    """The stop message's remedy, 'an initial field below alphaMax', is enough for GuoBoyce: a bed
+    started at alpha_max (P_f' = 1e7 Pa, as SchaefferAlphaMax at 0.64) runs, stays bounded and
+    keeps its mass."""
+    scene = scenes.Scene("at-alpha-max", "GuoBoyce bed started at alpha_max = 0.63",
+                         {"particles.alpha_init": 0.63})
+    r = scenes.run_tfm(scene, "GuoBoyce", tmp_path, ranks=scenes.DEFAULT_RANKS)
     assert r.status == scenes.SURVIVED, r.reason
-    assert r.mass_error <= scenes.MASS_RTOL and np.isfinite(r.max_alpha)
+    assert r.max_alpha <= 0.63 + scenes.ALPHA_EXCESS and r.mass_error <= scenes.MASS_RTOL
+
+
+def test_two_ranks_give_the_serial_answer(tmp_path):
+    """The suite runs decomposed: lift-off (the most violent TFM scene) on 2 ranks must follow
+    the serial run (pressure drop, solids mass, bed height at every step within 1e-4)."""
+    runs = {}
+    for n in (1, 2):
+        r = scenes.run_scene("liftoff", "GuoBoyce", tmp_path / f"np{n}", ranks=n,
+                             end_periods=0.3)
+        assert r.ranks == n and r.status == scenes.SURVIVED, r.reason
+        runs[n] = scenes.read_bed_monitor(Path(r.case))
+    assert (Path(r.case) / "processor1").is_dir()
+    serial, parallel = runs[1], runs[2]
+    assert serial.shape == parallel.shape and serial.shape[0] > 50
+    for col in (3, 5, 6, 7):                    # dp, Ms, bed heights (inventory, threshold)
+        scale = np.abs(serial[:, col]).max()
+        assert np.allclose(parallel[:, col], serial[:, col], rtol=0, atol=1e-4 * scale), col

@@ -48,8 +48,12 @@
             << "    The solids pressure is too stiff for the implicit particle-pressure"
             << " solve.  Initial packing: max " << alpha1StartMax << " against alphaMax "
             << phase1.alphaMax() << " (constant/phaseProperties); a packing above alphaMax"
-            << " needs a frictional model capped there (SchaefferAlphaMax) or an initial"
-            << " field below alphaMax, else lower deltaT (maxCo, minStepsPerPeriod)."
+            << " needs a frictional model defined there (SchaefferAlphaMax)." << nl
+            << "    GuoBoyce and SrivastavaSundaresan diverge at alphaMax: start where"
+            << " dPf/dalpha is below about 1e7 Pa (see frictionalCurves): GuoBoyce"
+            << " alpha <= alphaMax, SrivastavaSundaresan (Fr 0.05, r 2, s 5)"
+            << " alpha <= alphaMax - 0.025.  A smaller deltaT alone does not make an"
+            << " over-packed start sound (3e-6 s runs, but the bed is blown apart)."
             << exit(FatalError);
     }
 }
