@@ -54,6 +54,9 @@ class CfdDemCase:
     neighbor_skin: float = 0.0             # 0: 0.2 d
     smoothing_passes: int = 0
     integrate: bool = True                 # False: particles stay where created
+    decompose: tuple[int, int, int] = (1, 2, 1)   # simple decomposition of the gas mesh
+    processors: str = ""                   # LIGGGHTS 'processors' grid, e.g. "2 1 1"; "": its own
+    fv_solution: str = ""                  # system/fvSolution text; "": FV_SOLUTION (tight)
 
     # ------------------------------------------------------------------ files
     def write(self, case: Path) -> Path:
@@ -64,7 +67,7 @@ class CfdDemCase:
             "system/blockMeshDict": self._block_mesh(),
             "system/controlDict": self._control_dict(),
             "system/fvSchemes": FV_SCHEMES,
-            "system/fvSolution": FV_SOLUTION,
+            "system/fvSolution": self.fv_solution or FV_SOLUTION,
             "system/decomposeParDict": self._decompose(),
             "constant/transportProperties": HEADER.format(cls="dictionary", obj="transportProperties")
             + "nu [0 2 -1 0 0 0 0] 1.5e-05;\nrho [1 -3 0 0 0 0 0] 1.2;\n",
@@ -141,10 +144,11 @@ runTimeModifiable false;
 """
 
     def _decompose(self) -> str:
-        return HEADER.format(cls="dictionary", obj="decomposeParDict") + """
-numberOfSubdomains 2;
+        nx, ny, nz = self.decompose
+        return HEADER.format(cls="dictionary", obj="decomposeParDict") + f"""
+numberOfSubdomains {nx * ny * nz};
 method simple;
-coeffs { n (1 2 1); }
+coeffs {{ n ({nx} {ny} {nz}); }}
 """
 
     def _coupling(self) -> str:
@@ -219,12 +223,13 @@ fix m2 all property/global poissonsRatio peratomtype {self.poisson} {self.poisso
 fix m3 all property/global coefficientRestitution peratomtypepair 2 0.9 0.9 0.9 0.9
 fix m4 all property/global coefficientFriction peratomtypepair 2 0.5 0.0 0.0 0.0
 """
+        grid = f"processors {self.processors}\n" if self.processors else ""
         if restart:
-            setup = "atom_modify map array\nread_restart ${vibroBed_restartFile}\nnewton off\ncommunicate single vel yes\n"
+            setup = grid + "atom_modify map array\nread_restart ${vibroBed_restartFile}\nnewton off\ncommunicate single vel yes\n"
             creation = ""
         else:
             setup = f"""atom_style granular
-atom_modify map array
+{grid}atom_modify map array
 boundary f f f
 newton off
 communicate single vel yes

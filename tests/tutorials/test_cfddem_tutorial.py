@@ -44,10 +44,10 @@ def test_cfddem_tutorial_runs_on_two_ranks(foam_case, run_foam):
 
     # the post-processing read them: one r value per pair 2T apart after spin-up
     summary = json.loads((case / "analysis" / "summary.json").read_text())
-    text = json.dumps(summary)
     assert summary, "empty analysis summary"
-    r_values = [float(v) for v in re.findall(r'"mean": (-?[0-9.eE+-]+)', text)]
-    assert r_values and all(math.isfinite(v) and -1.0 <= v <= 1.0 for v in r_values)
+    r_values = [lag["mean"] for lag in summary["correlation"]["r"].values()]
+    assert r_values and all(v is not None and math.isfinite(v) and -1.0 <= v <= 1.0
+                            for v in r_values)
 
     # particle dumps written beside the gas frames
     dumps = list(case.rglob("*.vtk"))

@@ -31,6 +31,8 @@ int main(int argc, char *argv[])
         "vibrated gas-fluidized beds, in the container frame."
     );
 
+    const double startWall = couplingTimers::wallNow();
+
     #include "addCheckCaseOptions.H"
     #include "setRootCaseLists.H"
     #include "createTime.H"
@@ -78,6 +80,13 @@ int main(int argc, char *argv[])
 
     // forces for the first DEM interval
     coupling.sendForces(U, p);
+    // start-up: mesh, fields, LIGGGHTS script, first search structures
+    coupling.timers().add
+    (
+        "startup",
+        couplingTimers::wallNow() - startWall,
+        couplingTimers::cpuNow()
+    );
 
     Info<< "\nStarting time loop\n" << endl;
 
@@ -92,14 +101,19 @@ int main(int argc, char *argv[])
         coupling.evolve(gEff.value());
         coupling.update(U);
 
+        coupling.timers().start("UEqn");
         #include "UEqn.H"
+        coupling.timers().stop("UEqn");
+        coupling.timers().start("pEqn");
         while (piso.correct())
         {
             #include "pEqn.H"
         }
+        coupling.timers().stop("pEqn");
 
         coupling.sendForces(U, p);
 
+        coupling.timers().start("output");
         if (frameLog.valid())
         {
             const vector x = frame.displacement(tMid);
@@ -123,8 +137,16 @@ int main(int argc, char *argv[])
         }
 
         runTime.printExecutionTime(Info);
+        coupling.timers().stop("output");
     }
 
+    // the whole run on this rank, for the share of the DEM in it
+    coupling.timers().add
+    (
+        "total",
+        couplingTimers::wallNow() - startWall,
+        couplingTimers::cpuNow()
+    );
     coupling.printTimings();
     Info<< "End\n" << endl;
 

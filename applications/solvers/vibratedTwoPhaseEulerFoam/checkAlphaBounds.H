@@ -1,6 +1,7 @@
 /*---------------------------------------------------------------------------*\
     vibroBed: vibratedTwoPhaseEulerFoam - stop with the cause when the phase
-    fraction solve leaves [0, 1) or produces NaN/Inf (issue 9).
+    fraction solve leaves [0, 1) or produces NaN/Inf, or compacts the bed
+    far above alphaMax (createStabilityChecks.H: alpha1Ceiling) (issue 9).
     twoPhaseSystem::solve clips an unbounded implicit solution to [0, 1]; a
     cell at alpha.particles = 1 holds no gas, and the drag model's 1/alpha.air
     terms then end the run with a floating-point exception and no message.  The usual cause is a solids pressure too stiff for the implicit
@@ -55,5 +56,31 @@
             << " alpha <= alphaMax - 0.025.  A smaller deltaT alone does not make an"
             << " over-packed start sound (3e-6 s runs, but the bed is blown apart)."
             << exit(FatalError);
+    }
+
+    const scalar alpha1Now(gMax(alpha1.primitiveField()));
+    if (alpha1Now > alpha1Ceiling)
+    {
+        FatalErrorInFunction
+            << alpha1.name() << " reached " << alpha1Now << " at t = "
+            << runTime.timeName() << ", above alphaMax " << phase1.alphaMax()
+            << " (initial packing " << alpha1StartMax << ") by more than alphaMaxExcess "
+            << alpha1MaxExcess << " (PIMPLE): the bed is being compacted past any packing"
+            << " the frictional model holds, and the drag (1/alpha.air) is about to"
+            << " overflow." << nl;
+        if (frictionalPressureGradient == "explicit")
+        {
+            FatalError
+                << "    frictionalPressureGradient explicit is on (system/fvSolution"
+                << " PIMPLE): its strain-rate part of grad(P_f) is not bounded by the"
+                << " implicit particle-pressure term; run with implicit." << nl;
+        }
+        else
+        {
+            FatalError
+                << "    Lower deltaT (maxCo, minStepsPerPeriod) or use a frictional model"
+                << " that holds the packing (SchaefferAlphaMax, GuoBoyce)." << nl;
+        }
+        FatalError << exit(FatalError);
     }
 }

@@ -251,8 +251,10 @@ Foam::scalar Foam::cfdDemCoupling::particleVolume() const
 void Foam::cfdDemCoupling::evolve(const vector& gEff)
 {
     const double t0 = MPI_Wtime();
+    timers_.start("DEM");
     dem_->setGravity(gEff);
     dem_->run(couplingInterval_);
+    timers_.stop("DEM");
     tDEM_ += MPI_Wtime() - t0;
 }
 
@@ -260,7 +262,9 @@ void Foam::cfdDemCoupling::evolve(const vector& gEff)
 void Foam::cfdDemCoupling::update(const volVectorField& U)
 {
     double t0 = MPI_Wtime();
+    timers_.start("gather");
     const label nLost = dem_->gather(parts_);
+    timers_.stop("gather");
     tExchange_ += MPI_Wtime() - t0;
     if (nLost > 0)
     {
@@ -272,6 +276,7 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
     }
 
     t0 = MPI_Wtime();
+    timers_.start("locate");
     voidFraction_->locateCentres(parts_, centreCell_);
 
     // particles whose centre no rank holds
@@ -297,6 +302,8 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
         }
     }
 
+    timers_.stop("locate");
+    timers_.start("voidFraction");
     const scalarField& V = mesh_.V();
     scalarField solidVolume(mesh_.nCells(), Zero);
     scalar mapped =
@@ -342,8 +349,10 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
             << mesh_.time().timeName() << endl;
     }
     voidfraction_.correctBoundaryConditions();
+    timers_.stop("voidFraction");
 
     // per-particle drag coefficients and the gas-side exchange fields
+    timers_.start("drag");
     const scalar cg3 = cg_*cg_*cg_;
     C_.setSize(parts_.size());
     C_ = 0;
@@ -366,6 +375,7 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
         Us[c] = CSum[c] > 0 ? vector(CuSum[c]/CSum[c]) : vector(Zero);
     }
     Us_.correctBoundaryConditions();
+    timers_.stop("drag");
     tMap_ += MPI_Wtime() - t0;
 }
 
@@ -377,6 +387,7 @@ void Foam::cfdDemCoupling::sendForces
 )
 {
     double t0 = MPI_Wtime();
+    timers_.start("forces");
     // p is kinematic (p/rho_g)
     const volVectorField gradp(rhoG_*fvc::grad(p));
 
@@ -390,9 +401,11 @@ void Foam::cfdDemCoupling::sendForces
           + pressureGradient_.force(parts_.volume(i), gradp[c]);
         F[3*i] = Fi.x(); F[3*i + 1] = Fi.y(); F[3*i + 2] = Fi.z();
     }
+    timers_.stop("forces");
     tMap_ += MPI_Wtime() - t0;
 
     t0 = MPI_Wtime();
+    timers_.start("setForces");
     if (Pstream::parRun())
     {
         MPI_Allreduce
@@ -404,6 +417,7 @@ void Foam::cfdDemCoupling::sendForces
     vectorField Fv(parts_.size());
     forAll(Fv, i) Fv[i] = vector(F[3*i], F[3*i + 1], F[3*i + 2]);
     dem_->setForces(parts_, Fv);
+    timers_.stop("setForces");
     tExchange_ += MPI_Wtime() - t0;
 }
 
@@ -434,6 +448,17 @@ void Foam::cfdDemCoupling::printTimings() const
 {
     Info<< "CFD-DEM timings [s]: DEM " << tDEM_ << ", exchange "
         << tExchange_ << ", mapping/forces " << tMap_ << endl;
+    timers_.print(Info, "CFD-DEM timer");
+    const liggghtsBridge& d = dem_();
+    const double other =
+        d.loopTime(0) - d.loopTime(1) - d.loopTime(2) - d.loopTime(3)
+      - d.loopTime(4);
+    Info<< "CFD-DEM LIGGGHTS loop [s]: total " << d.loopTime(0)
+        << ", Pair " << d.loopTime(1) << ", Neigh " << d.loopTime(2)
+        << ", Comm " << d.loopTime(3) << ", Outpt " << d.loopTime(4)
+        << ", Modify " << d.loopTime(5) << ", Other (incl. Modify) "
+        << other << "; neighbour-list builds " << d.neighbourBuilds()
+        << ", neighbour pairs now " << d.neighbourPairs() << endl;
 }
 
 

@@ -49,6 +49,7 @@ Usage
 #include "voidFractionModel.H"
 #include "dragModel.H"
 #include "pressureGradientForce.H"
+#include "couplingTimers.H"
 
 namespace Foam
 {
@@ -86,6 +87,10 @@ class cfdDemCoupling
         // timings [s]
         scalar tDEM_, tExchange_, tMap_;
 
+        //- Finer split (wall and CPU) of the coupling and, filled by the
+        //  solver, of the gas side
+        couplingTimers timers_;
+
 
     // Private Member Functions
 
@@ -113,6 +118,7 @@ public:
         const volVectorField& Us() const { return Us_; }
         const particleSet& particles() const { return parts_; }
         liggghtsBridge& dem() { return dem_.ref(); }
+        couplingTimers& timers() { return timers_; }
 
         //- CFD time step implied by the DEM step and coupling interval
         scalar deltaT() const;
@@ -133,7 +139,8 @@ public:
         //- At write times: LIGGGHTS restart beside the time directory
         void write();
 
-        //- Print the time spent in DEM, exchange and mapping
+        //- Print the time spent in DEM, exchange and mapping, the finer
+        //  split of couplingTimers and LIGGGHTS' own loop breakdown
         void printTimings() const;
 };
 

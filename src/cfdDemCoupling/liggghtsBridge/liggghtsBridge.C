@@ -21,6 +21,9 @@
 #include "fix.h"
 #include "fix_property_atom.h"
 #include "fix_property_global.h"
+#include "timer.h"
+#include "neighbor.h"
+#include "neigh_list.h"
 
 #include <vector>
 #include <sstream>
@@ -59,7 +62,9 @@ Foam::liggghtsBridge::liggghtsBridge
     lmp_(nullptr),
     ownsMPI_(false),
     nPrevious_(-1),
-    dragFix_(nullptr)
+    dragFix_(nullptr),
+    loopTimes_{0, 0, 0, 0, 0, 0},
+    nBuilds_(0)
 {
     int initialised = 0;
     MPI_Initialized(&initialised);
@@ -138,7 +143,32 @@ void Foam::liggghtsBridge::run(const label nSteps)
 {
     std::ostringstream os;
     os << "run " << nSteps << " pre no post no";
+    const LAMMPS_NS::bigint builds0 = lmp_->neighbor->ncalls;
     command(os.str());
+    nBuilds_ += label(lmp_->neighbor->ncalls - builds0);
+
+    // LIGGGHTS resets its timers at every run: keep the sums
+    const double* a = lmp_->timer->array;
+    loopTimes_[0] += a[TIME_LOOP];
+    loopTimes_[1] += a[TIME_PAIR];
+    loopTimes_[2] += a[TIME_NEIGHBOR];
+    loopTimes_[3] += a[TIME_COMM];
+    loopTimes_[4] += a[TIME_OUTPUT];
+    loopTimes_[5] += a[TIME_MODIFY];
+}
+
+
+Foam::label Foam::liggghtsBridge::neighbourPairs() const
+{
+    long n = 0;
+    const LAMMPS_NS::Neighbor& nb = *lmp_->neighbor;
+    if (nb.nlist > 0 && nb.lists[0] && nb.lists[0]->numneigh)
+    {
+        const LAMMPS_NS::NeighList& l = *nb.lists[0];
+        for (int i = 0; i < l.inum; ++i) n += l.numneigh[i];
+    }
+    MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    return label(n);
 }
 
 
@@ -173,7 +203,8 @@ Foam::label Foam::liggghtsBridge::gather(particleSet& parts)
     const int nLocal = atom.nlocal;
     const int nVal = 9;
 
-    std::vector<double> sendBuf(size_t(nLocal)*nVal);
+    std::vector<double>& sendBuf = sendBuf_;
+    sendBuf.resize(size_t(nLocal)*nVal);
     for (int i = 0; i < nLocal; ++i)
     {
         double* b = &sendBuf[size_t(i)*nVal];
@@ -206,13 +237,18 @@ Foam::label Foam::liggghtsBridge::gather(particleSet& parts)
         countsV[p] = counts[p]*nVal;
         displsV[p] = displs[p]*nVal;
     }
-    std::vector<double> recvBuf(size_t(nTotal)*nVal);
-    MPI_Allgatherv
-    (
-        sendBuf.data(), nLocal*nVal, MPI_DOUBLE,
-        recvBuf.data(), countsV.data(), displsV.data(), MPI_DOUBLE,
-        MPI_COMM_WORLD
-    );
+    // one rank: the local buffer is the whole list
+    std::vector<double>& recvBuf = (nProcs == 1 ? sendBuf_ : recvBuf_);
+    if (nProcs > 1)
+    {
+        recvBuf.resize(size_t(nTotal)*nVal);
+        MPI_Allgatherv
+        (
+            sendBuf.data(), nLocal*nVal, MPI_DOUBLE,
+            recvBuf.data(), countsV.data(), displsV.data(), MPI_DOUBLE,
+            MPI_COMM_WORLD
+        );
+    }
 
     parts.x.setSize(nTotal);
     parts.v.setSize(nTotal);

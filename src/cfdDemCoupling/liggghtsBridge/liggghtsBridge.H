@@ -32,6 +32,7 @@ Description
 #include "fileName.H"
 #include "vector.H"
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS { class LAMMPS; }
 
@@ -52,6 +53,17 @@ class liggghtsBridge
 
         //- Cached "dragforce" per-atom property
         void* dragFix_;
+
+        //- LIGGGHTS' loop timers summed over the runs of this bridge:
+        //  loop, pair, neighbour, comm, output, modify [s]
+        double loopTimes_[6];
+
+        //- Neighbour-list builds during run() (LIGGGHTS resets its own
+        //  count at every init, e.g. write_restart)
+        label nBuilds_;
+
+        //- Exchange buffers, kept between coupling steps
+        std::vector<double> sendBuf_, recvBuf_;
 
 
     // Private Member Functions
@@ -109,6 +121,17 @@ public:
         //  (fix property/global youngsModulus/poissonsRatio); -1 if absent
         scalar youngsModulus() const;
         scalar poissonsRatio() const;
+
+        //- LIGGGHTS' own loop breakdown summed over all runs [s]:
+        //  0 loop, 1 pair, 2 neigh, 3 comm, 4 output, 5 modify
+        double loopTime(const int i) const { return loopTimes_[i]; }
+
+        //- Number of neighbour-list builds during the runs so far
+        label neighbourBuilds() const { return nBuilds_; }
+
+        //- Pairs in the current (first) neighbour list, all ranks
+        //  (collective); LIGGGHTS' "Neighs" figure
+        label neighbourPairs() const;
 
         //- Write a LIGGGHTS restart file (collective)
         void writeRestart(const fileName& file);

@@ -144,8 +144,12 @@ Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
     const label nSub = offsets_.size();
 
     // pass 1: locate sub-points and count those found on this rank
-    labelList cells(n*nSub, -1);
-    List<int> found(n, 0);
+    labelList& cells = subCells_;
+    cells.setSize(n*nSub);
+    cells = -1;
+    List<int>& found = found_;
+    found.setSize(n);
+    found = 0;
     for (label i = 0; i < n; ++i)
     {
         const scalar rs = 0.5*parts.d[i]*subPointRadius_;
@@ -162,6 +166,9 @@ Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
             found[i] = nSub;
             continue;
         }
+        // with a centre cell, every sub-point lies in it or a cell sharing a
+        // point with it (nearCells_); without one, chain the last hit
+        const bool chain = (hint < 0);
         for (label s = 0; s < nSub; ++s)
         {
             const label c = locate(xc + rs*offsets_[s], hint);
@@ -169,7 +176,7 @@ Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
             if (c >= 0)
             {
                 ++found[i];
-                hint = c;
+                if (chain) hint = c;
             }
         }
     }

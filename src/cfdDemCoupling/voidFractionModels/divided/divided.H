@@ -45,6 +45,10 @@ class divided
     label smoothingPasses_;
     List<vector> offsets_;
 
+    //- Sub-point cells and found counts, kept between calls
+    mutable labelList subCells_;
+    mutable List<int> found_;
+
     void smooth(scalarField& solidVolume) const;
 
 public:

@@ -32,6 +32,56 @@ Foam::voidFractionModel::voidFractionModel
     // and later only the ranks that hold a particle search
     (void)mesh_.tetBasePtIs();
     (void)mesh_.cellTree();
+
+    // face planes per cell (the mesh is static): the inside test of every
+    // particle and sub-point reads these instead of recomputing normals
+    const cellList& cells = mesh_.cells();
+    const vectorField& Sf = mesh_.faceAreas();
+    const vectorField& Cf = mesh_.faceCentres();
+    const labelUList& own = mesh_.faceOwner();
+    planeStart_.setSize(mesh_.nCells() + 1);
+    label nPlanes = 0;
+    forAll(cells, c)
+    {
+        planeStart_[c] = nPlanes;
+        nPlanes += cells[c].size();
+    }
+    planeStart_[mesh_.nCells()] = nPlanes;
+    planeN_.setSize(nPlanes);
+    planeD_.setSize(nPlanes);
+    forAll(cells, c)
+    {
+        label k = planeStart_[c];
+        for (const label f : cells[c])
+        {
+            const vector n = (own[f] == c ? 1 : -1)*Sf[f]/mag(Sf[f]);
+            planeN_[k] = n;
+            planeD_[k] = n & Cf[f];
+            ++k;
+        }
+    }
+
+    // face neighbours, then the other cells sharing a point: a sub-point
+    // within a particle radius of its centre lies in one of them
+    const labelListList& cellCells = mesh_.cellCells();
+    const labelListList& cellPoints = mesh_.cellPoints();
+    const labelListList& pointCells = mesh_.pointCells();
+    nearCells_.setSize(mesh_.nCells());
+    forAll(nearCells_, c)
+    {
+        DynamicList<label> near(cellCells[c]);
+        for (const label pt : cellPoints[c])
+        {
+            for (const label nb : pointCells[pt])
+            {
+                if (nb != c && !near.found(nb))
+                {
+                    near.append(nb);
+                }
+            }
+        }
+        nearCells_[c].transfer(near);
+    }
 }
 
 
@@ -77,7 +127,7 @@ Foam::label Foam::voidFractionModel::locate
         {
             return hint;
         }
-        for (const label nb : mesh_.cellCells()[hint])
+        for (const label nb : nearCells_[hint])
         {
             if (sphereInCell(p, 0, nb))
             {
@@ -89,28 +139,6 @@ Foam::label Foam::voidFractionModel::locate
 }
 
 
-bool Foam::voidFractionModel::sphereInCell
-(
-    const point& p,
-    const scalar r,
-    const label c
-) const
-{
-    const vectorField& Sf = mesh_.faceAreas();
-    const vectorField& Cf = mesh_.faceCentres();
-    const labelUList& own = mesh_.faceOwner();
-    for (const label f : mesh_.cells()[c])
-    {
-        const vector n = (own[f] == c ? 1 : -1)*Sf[f]/mag(Sf[f]);
-        if (((Cf[f] - p) & n) < r)
-        {
-            return false;
-        }
-    }
-    return true;
-}
-
-
 void Foam::voidFractionModel::locateCentres
 (
     const particleSet& parts,
@@ -119,17 +147,21 @@ void Foam::voidFractionModel::locateCentres
 {
     const label n = parts.size();
     cells.setSize(n);
-    Map<label> newTagCell(2*n);
+    label maxTag = -1;
+    for (label i = 0; i < n; ++i) maxTag = max(maxTag, parts.tag[i]);
+    if (maxTag >= tagCell_.size())
+    {
+        // tags are LIGGGHTS atom ids (dense with 'atom_modify map array')
+        const label old = tagCell_.size();
+        tagCell_.setSize(max(maxTag + 1, 2*old));
+        for (label t = old; t < tagCell_.size(); ++t) tagCell_[t] = -1;
+    }
     for (label i = 0; i < n; ++i)
     {
-        const label hint = tagCell_.lookup(parts.tag[i], -1);
-        cells[i] = locate(parts.x[i], hint);
-        if (cells[i] >= 0)
-        {
-            newTagCell.insert(parts.tag[i], cells[i]);
-        }
+        const label t = parts.tag[i];
+        cells[i] = locate(parts.x[i], t >= 0 ? tagCell_[t] : -1);
+        if (t >= 0) tagCell_[t] = cells[i];
     }
-    tagCell_.transfer(newTagCell);
 }
 
 

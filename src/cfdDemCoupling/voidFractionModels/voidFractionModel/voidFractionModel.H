@@ -45,14 +45,35 @@ protected:
     //- This rank's mesh bounds
     boundBox bounds_;
 
-    //- Last cell of each particle, by LIGGGHTS tag (search hints)
-    mutable Map<label> tagCell_;
+    //- Last cell of each particle, indexed by LIGGGHTS tag (search hints;
+    //  -1: none)
+    mutable labelList tagCell_;
+
+    //- Face planes of every cell, outward unit normal n and offset n.Cf,
+    //  in compressed rows: cell c owns planeStart_[c] .. planeStart_[c+1]-1
+    labelList planeStart_;
+    vectorField planeN_;
+    scalarField planeD_;
+
+    //- Cells sharing a face (first) or a point with each cell: the
+    //  candidates tried before the octree
+    labelListList nearCells_;
 
     //- Cell holding p, trying hint and its neighbours first; -1 if not here
     label locate(const point& p, const label hint) const;
 
     //- Does the sphere (p, r) lie inside the (convex) cell c?
-    bool sphereInCell(const point& p, const scalar r, const label c) const;
+    bool sphereInCell(const point& p, const scalar r, const label c) const
+    {
+        for (label k = planeStart_[c]; k < planeStart_[c + 1]; ++k)
+        {
+            if (planeD_[k] - (planeN_[k] & p) < r)
+            {
+                return false;
+            }
+        }
+        return true;
+    }
 
 public:
 
