@@ -152,6 +152,19 @@ def _fine(r: dict) -> str:
     return f"{r['err_fine'] * 100:.2f} %"
 
 
+def _stop_reason(case: str) -> str:
+    """First line of the solver's FOAM FATAL ERROR, or that none was written."""
+    logs = sorted(Path(case).glob("log.vibratedTwoPhaseEulerFoam")) if case else []
+    if not logs:
+        return "no solver log"
+    text = logs[0].read_text(errors="replace")
+    if "FOAM FATAL" not in text:
+        return "no FOAM FATAL ERROR in the log"
+    body = text.split("FOAM FATAL", 1)[1].split("\n", 2)
+    line = body[1].strip() if len(body) > 1 else ""
+    return line.replace("|", "/")[:220]
+
+
 def _operating_point_text(op: dict) -> str:
     """How the paper's U/Umf maps onto the model's (scenes.toml [operating_point])."""
     if op.get("U") and op.get("measured_Umf"):
@@ -511,7 +524,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
             L += [f"![frequency]({figs['frequency']})", ""]
     else:
         L += ["(no frequency runs finished)", ""]
-    expl = [r for r in done if "explicit" in r["scenes"]]
+    expl = [r for r in runs if "explicit" in r["scenes"]]
     if expl:
         L += ["## 3b. Explicit strain-rate part of ∇P_f (SPEC §3.3 end; issue: solver option "
               "`frictionalPressureGradient explicit`)", "",
@@ -521,6 +534,12 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
             base = find(r["model"], r["cell_mm"])
             for lab, x in (("implicit (pPrime ∇α)", base), ("explicit", r)):
                 if x is None:
+                    continue
+                if not x["done"]:
+                    L.append(f"| {run_label(x)} | {lab} | stopped at t = "
+                             f"{_f(x.get('sim_time_s'), 1, 3)} s of {x['end_periods'] * 0.2:g} s "
+                             f"({x.get('time_steps') or 0} steps): {_stop_reason(x['case'])} | "
+                             f"- | - | - | - | - | - | - | {_f(x.get('clock_s'), 1, 0)} |")
                     continue
                 m = x["m"]
                 dr = (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) \
@@ -540,7 +559,8 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     if dem:
         m = dem["m"]
         L += ["40 × 80 × 4 mm slab, 3444 parcels (238 µm coarse-grained ×4), 5 Hz, A = 8 mm, "
-              "U/Umf 1.39, 0.8 s, 2 ranks — a much smaller bed than the paper's Fig. 5.", "",
+              "U = 0.0895 m/s (1.39 × the Ergun Umf at voidage 0.42), 0.8 s, 2 ranks, generated "
+              "from its params.toml — a much smaller bed than the paper's Fig. 5.", "",
               f"r(2T) = {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])}, r(T) = {_f(m['r1T'], 1, 3, sd=m['r1T_sd'])}, "
               f"D_b = {_f(m['D_b'], 1e3, 1)} mm, u_b = {_f(m['u_b'])} m/s, "
               f"λ_H = {_f(m['lambda_H'], 1e3, 1)} mm, λ_V = {_f(m['lambda_V'], 1e3, 1)} mm, "
