@@ -251,6 +251,12 @@ def _warnings(v: dict[str, dict[str, Any]]) -> list[str]:
     return out
 
 
+def _filled_rows(h0: float, height: float, ny: int) -> int:
+    """Cell rows of a uniform mesh whose centres lie below h0 (what boxToCell selects)."""
+    dy = height / ny
+    return sum(1 for k in range(ny) if (k + 0.5) * dy < h0)
+
+
 _CELL_RE = re.compile(r"^\s*([0-9.eE+-]+)\s*(mm|m|d_p|dp)\s*$")
 
 
@@ -324,7 +330,10 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
         "n_cells": nx * ny * nz,
         "cells_in_h0": bed["h0"] / (bed["height"] / ny),
         "gas_temperature": physics.gas_temperature(gas["p_ref"], gas["rho_g"], gas["molar_mass"]),
-        "solids_mass": p["rho_p"] * p["alpha_init"] * bed["width"] * bed["h0"] * bed["thickness"],
+        # setFields fills the cells whose centres lie below h0: the initial bed is whole rows
+        "bed_height_mesh": _filled_rows(bed["h0"], bed["height"], ny) * bed["height"] / ny,
+        "solids_mass": (p["rho_p"] * p["alpha_init"] * bed["width"] * bed["thickness"]
+                        * _filled_rows(bed["h0"], bed["height"], ny) * bed["height"] / ny),
         "inlet_oscillation": None,
         "variant": _variant(vib["amplitude"] > 0, osc is not None and osc["amplitude"] > 0),
     }
