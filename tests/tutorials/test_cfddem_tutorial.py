@@ -6,11 +6,12 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from shortened_run import run_shortened
 
 REPO = Path(__file__).resolve().parents[2]
 TUTORIAL = REPO / "tutorials" / "vibratedCfdDemFoam" / "vibratedBed2D"
@@ -24,14 +25,7 @@ FRAME_INTERVAL = 0.025  # vtkWrite writeInterval of the tutorial (T/8)
 @pytest.mark.slow
 def test_cfddem_tutorial_runs_on_two_ranks(foam_case, run_foam):
     case = foam_case(TUTORIAL)
-    run_foam(f"VIBROBED_END_PERIODS={PERIODS} ./Allrun", cwd=case, log="log.Allrun",
-             timeout=1800)
-    log = (case / "log.vibratedCfdDemFoam").read_text()
-    assert "FOAM FATAL" not in log
-    assert not re.search(r"\bnan\b", log, re.I), "NaN in the solver log"
-    assert re.search(r"^End\s*$", log, re.M), "the solver did not finish"
-    times = [float(t) for t in re.findall(r"^Time = (\S+)", log, re.M)]
-    assert times[-1] == pytest.approx(PERIODS * PERIOD, rel=1e-9)
+    run_shortened(case, run_foam, "vibratedCfdDemFoam", PERIODS, PERIOD)
 
     # void-fraction frames every T/8, each a valid gas fraction
     series = list((case / "postProcessing").rglob("*.series"))

@@ -6,13 +6,13 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from shortened_run import run_shortened
 from vibrobed_cases import load
 from vibrobed_cases.generator import case_files
 
@@ -73,14 +73,7 @@ def test_tutorial_runs_on_two_ranks(name, foam_case, run_foam, foam_env):
     case = foam_case(TUTORIALS / name)
     params = load(case / "params.toml")
     T = params.resolved["period"]
-    run_foam(f"VIBROBED_END_PERIODS={PERIODS} ./Allrun", cwd=case, log="log.Allrun",
-             timeout=1800)
-    log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
-    assert "FOAM FATAL" not in log
-    assert not re.search(r"\bnan\b", log, re.I), "NaN in the solver log"
-    assert re.search(r"^End\s*$", log, re.M), "the solver did not finish"
-    times = [float(t) for t in re.findall(r"^Time = (\S+)", log, re.M)]
-    assert times[-1] == pytest.approx(PERIODS * T, rel=1e-9)
+    run_shortened(case, run_foam, "vibratedTwoPhaseEulerFoam", PERIODS, T)
 
     # frames of alpha.particles at k T/N, nothing else in them
     series = list((case / "postProcessing" / "vtkWrite").glob("*.series"))
