@@ -167,16 +167,10 @@ def run_sweep(sweep: Sweep, dry_run: bool = False,
         ranks = case.params.values["run"]["ranks"]
         with lock:
             say(f"[start] {case.name} ({ranks} rank{'s' if ranks > 1 else ''})")
-        t0 = time.monotonic()
         log = case.path / "sweep.log"
         cmd = f"{'./Allclean > /dev/null 2>&1; ' if (case.path / 'Allclean').exists() else ''}" \
               f"{sweep.command}"
-        if sweep.nice:
-            cmd = f"nice -n {sweep.nice} sh -c {_shquote(cmd)}"
-        with open(log, "w") as fh:
-            rc = subprocess.call(["bash", "-c", cmd], cwd=case.path, stdout=fh,
-                                 stderr=subprocess.STDOUT)
-        case.seconds = time.monotonic() - t0
+        rc, case.seconds = run_command(case.path, cmd, sweep.nice, log)
         ok = rc == 0 and not _failed_logs(case.path)
         case.status = "done" if ok else f"failed (exit {rc}, see {log})"
         if ok:
@@ -199,6 +193,18 @@ def run_sweep(sweep: Sweep, dry_run: bool = False,
     say(f"table: {table} ({len(sweep.cases)} rows)" + (f"; failed: {', '.join(failed)}"
                                                         if failed else ""))
     return table
+
+
+def run_command(path: Path, command: str, nice: int, log: Path) -> tuple[int, float]:
+    """Run a shell command in a case folder (under ``nice`` unless 0), all output to ``log``;
+    returns the exit status and the wall time in seconds."""
+    if nice:
+        command = f"nice -n {nice} sh -c {_shquote(command)}"
+    t0 = time.monotonic()
+    with open(log, "w") as fh:
+        rc = subprocess.call(["bash", "-c", command], cwd=path, stdout=fh,
+                             stderr=subprocess.STDOUT)
+    return rc, time.monotonic() - t0
 
 
 def _shquote(s: str) -> str:

@@ -25,7 +25,6 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import threading
 import time
@@ -38,7 +37,7 @@ import numpy as np
 
 from . import generator, physics
 from .params import Params, from_raw, parse_override, read_toml, set_dotted
-from .sweep import MARKER, _failed_logs, _shquote
+from .sweep import MARKER, _failed_logs, run_command
 
 #: default ladder, in units of the Ergun Umf at the initial packing (1 - alpha_init)
 DEFAULT_LADDER = (0.2, 0.35, 0.5, 0.65, 0.8, 1.0, 1.2, 1.5)
@@ -321,23 +320,14 @@ def check_solver(application: str) -> None:
 
 
 def read_bed_monitor(case: Path) -> dict[str, np.ndarray]:
-    files = sorted(f for f in (case / "postProcessing" / "bedMonitor").rglob("bedMonitor*.dat")
-                   if f.stat().st_size > 0)
-    if not files:
-        raise UmfError(f"{case}: no postProcessing/bedMonitor output")
-    cols, rows = None, []
-    for f in files:
-        for line in f.read_text().splitlines():
-            if line.startswith("#"):
-                if "Time" in line:
-                    cols = line[1:].split()
-                continue
-            if line.strip():
-                rows.append([float(x) for x in line.split()])
-    if cols is None or not rows:
-        raise UmfError(f"{case}: bedMonitor output without data")
-    data = np.array(rows)
-    return {c: data[:, i] for i, c in enumerate(cols)}
+    """The run's bedMonitor columns (vibrobed's reader), failures as UmfError."""
+    from vibrobed.errors import VibrobedError
+    from vibrobed.readers import read_bed_monitor as read
+
+    try:
+        return read(case)
+    except VibrobedError as err:
+        raise UmfError(str(err)) from None
 
 
 def summarise(run: UmfRun, average: float) -> dict[str, Any]:
@@ -393,12 +383,7 @@ def run_all(runs: list[UmfRun], jobs: int = 1, nice: int = 10, average: float = 
         for old in run.path.glob("log.*"):
             old.unlink()
         log = run.path / "log.Allrun"
-        t0 = time.monotonic()
-        cmd = f"nice -n {nice} sh -c {_shquote('./Allrun')}" if nice else "./Allrun"
-        with open(log, "w") as fh:
-            rc = subprocess.call(["bash", "-c", cmd], cwd=run.path, stdout=fh,
-                                 stderr=subprocess.STDOUT)
-        run.seconds = time.monotonic() - t0
+        rc, run.seconds = run_command(run.path, "./Allrun", nice, log)
         solver_log = run.path / f"log.{run.params.values['run']['application']}"
         if rc != 0 or _failed_logs(run.path):
             bad = solver_log if solver_log.exists() else log

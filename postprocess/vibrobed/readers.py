@@ -281,6 +281,35 @@ def openfoam_frames(
         yield Frame(data, item.time, grid, SOLIDS_FRACTION, str(item.path))
 
 
+
+# --------------------------------------------------------------------------- #
+# bedMonitor function object
+# --------------------------------------------------------------------------- #
+
+def read_bed_monitor(case_dir: Path, name: str = "bedMonitor") -> dict[str, np.ndarray]:
+    """Columns of ``postProcessing/<name>/<startTime>/bedMonitor*.dat`` by header name
+    (``Time``, ``dp``, ``Ms``, ...), the start-time folders of a restarted run joined in order.
+    Non-finite entries are kept (a check may want to see them)."""
+    root = Path(case_dir) / "postProcessing" / name
+    files = sorted((f for f in root.glob("*/bedMonitor*.dat") if f.stat().st_size > 0),
+                   key=lambda f: float(f.parent.name))
+    if not files:
+        raise VibrobedError(f"{root}: no bedMonitor output")
+    cols: list[str] | None = None
+    rows: list[list[float]] = []
+    for f in files:
+        for line in f.read_text().splitlines():
+            if line.startswith("#"):
+                if line[1:].split()[:1] == ["Time"]:
+                    cols = line[1:].split()
+            elif line.strip():
+                rows.append([float(x) for x in line.split()])
+    if cols is None or not rows:
+        raise VibrobedError(f"{root}: bedMonitor output without a '# Time' header or data")
+    data = np.array(rows, dtype=float)
+    return {c: data[:, k] for k, c in enumerate(cols)}
+
+
 # --------------------------------------------------------------------------- #
 # LIGGGHTS particle dumps
 # --------------------------------------------------------------------------- #

@@ -146,3 +146,25 @@ def test_video_frames(tmp_path):
     assert len(frames) == 5
     assert frames[4].time == pytest.approx(4 / 25)
     assert np.mean(frames[4].data) == pytest.approx(160, abs=3)
+
+
+def test_bed_monitor_joins_restart_folders_by_header_name(tmp_path):
+    from vibrobed.readers import read_bed_monitor
+
+    header = "# Bed monitor\n# Time  p_bottom  p_top  dp  Vs  Ms  hInventory  hThreshold\n"
+    for start, rows in (("0", [(0.1, 1.0), (0.2, 2.0)]), ("0.2", [(0.3, 3.0)])):
+        d = tmp_path / "postProcessing" / "bedMonitor" / start
+        d.mkdir(parents=True)
+        (d / "bedMonitor.dat").write_text(header + "".join(
+            f"{t} 1 0 {dp} 0 0.5 0.1 0.1\n" for t, dp in rows))
+    bm = read_bed_monitor(tmp_path)
+    assert list(bm["Time"]) == [0.1, 0.2, 0.3] and list(bm["dp"]) == [1.0, 2.0, 3.0]
+    assert bm["Ms"].shape == (3,)
+
+
+def test_bed_monitor_missing_output_is_named(tmp_path):
+    from vibrobed.errors import VibrobedError
+    from vibrobed.readers import read_bed_monitor
+
+    with pytest.raises(VibrobedError, match="no bedMonitor output"):
+        read_bed_monitor(tmp_path)

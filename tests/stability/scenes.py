@@ -33,6 +33,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
+from vibrobed.errors import VibrobedError
+from vibrobed.readers import read_bed_monitor
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "tests"))
@@ -201,18 +203,6 @@ def fatal_message(log: str) -> str:
     return m.group(0).strip()[:300] if m else ""
 
 
-def read_bed_monitor(case: Path) -> np.ndarray:
-    """Rows of postProcessing/bedMonitor/0/bedMonitor.dat (Time ... Ms ...), NaN kept."""
-    files = sorted((case / "postProcessing" / "bedMonitor").glob("*/bedMonitor.dat"))
-    rows = []
-    for f in files:
-        for line in f.read_text().splitlines():
-            if line.startswith("#") or not line.strip():
-                continue
-            rows.append([float(x) for x in line.split()])
-    return np.array(rows, dtype=float).reshape(-1, 8)
-
-
 def time_dirs(case: Path) -> list[Path]:
     """Every time folder of the case and of its processor* folders (decomposed runs)."""
     roots = [case] + sorted(case.glob("processor*"))
@@ -247,8 +237,10 @@ def classify_tfm(case: Path, log: str, returncode: int, wall: float, alpha_limit
     dts = np.diff(np.concatenate([[0.0], times])) if times.size else np.array([np.nan])
     amin = _floats(r"Min\(alpha\.particles\) = (" + _NUM + ")", log)
     amax = _floats(r"Max\(alpha\.particles\) = (" + _NUM + ")", log)
-    bm = read_bed_monitor(case)
-    ms = bm[:, 5] if bm.size else np.array([np.nan])
+    try:
+        ms = read_bed_monitor(case)["Ms"]
+    except VibrobedError:          # no output: the run stopped before its first write
+        ms = np.array([np.nan])
     mass_err = float(np.max(np.abs(ms - ms[0])) / abs(ms[0])) if ms.size and ms[0] else math.nan
     res = Result(scene, model, FAILED, "", int(times.size), float(times[-1]) if times.size else 0.0,
                  end_time, wall, float(np.min(dts)) if dts.size else math.nan,

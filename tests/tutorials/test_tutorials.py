@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from shortened_run import run_shortened
+from vibrobed.readers import read_bed_monitor
 from vibrobed_cases import load
 from vibrobed_cases.generator import case_files
 
@@ -55,16 +56,6 @@ def test_tutorials_are_the_advertised_scenes():
         assert vib.values[section] == free.values[section], section
 
 
-def _bed_monitor(case: Path) -> np.ndarray:
-    files = [f for f in (case / "postProcessing" / "bedMonitor").rglob("*.dat")
-             if f.stat().st_size > 0]
-    assert files, "no bedMonitor output"
-    header = [l for l in files[0].read_text().splitlines() if l.startswith("# Time")][0]
-    cols = header[1:].split()
-    data = np.loadtxt(files[0], comments="#")
-    return cols, data
-
-
 @pytest.mark.foam
 @pytest.mark.mpi
 @pytest.mark.slow
@@ -87,15 +78,14 @@ def test_tutorial_runs_on_two_ranks(name, foam_case, run_foam, foam_env):
     assert "internal.vtu" in text
 
     # solids mass conserved; the gas carries the bed weight once fluidized
-    cols, data = _bed_monitor(case)
-    mass = data[:, cols.index("Ms")]
+    bm = read_bed_monitor(case)
+    mass = bm["Ms"]
     assert mass[0] == pytest.approx(params.resolved["solids_mass"], rel=1e-3)
     assert np.max(np.abs(mass / mass[0] - 1)) < 1e-4
-    t = data[:, 0]
-    late = t > (PERIODS - 1) * T
+    late = bm["Time"] > (PERIODS - 1) * T
     weight = params.resolved["solids_mass"] * 9.81 / (
         params.values["bed"]["width"] * params.values["bed"]["thickness"])
-    assert np.mean(data[late, cols.index("dp")]) == pytest.approx(weight, rel=0.2)
+    assert np.mean(bm["dp"][late]) == pytest.approx(weight, rel=0.2)
 
     # the vibration the solver applied
     fm = next((case / "postProcessing" / "frameMotion").rglob("*.dat"))

@@ -373,7 +373,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     def find(model, cell, U=u_main, f=5.0, A=4.5e-3):
         for r in done:
             if (r["kind"] == "tfm" and r["model"] == model and r["cell_mm"] == cell
-                    and r["scenes"] != ["explicit"]
+                    and r["overrides"].get("friction.pressure_gradient", "implicit") == "implicit"
                     and abs(r["U_Umf"] - U) < 1e-9 and abs(r["frequency"] - f) < 1e-9
                     and abs(r["amplitude"] - A) < 1e-9):
                 return r

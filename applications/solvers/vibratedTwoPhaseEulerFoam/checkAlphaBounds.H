@@ -37,9 +37,9 @@
         visit(alpha1.boundaryField()[patchi], false);
     }
     reduce(nBad, sumOp<label>());
+    reduce(aMax, maxOp<scalar>());
     if (nBad > 0)
     {
-        reduce(aMax, maxOp<scalar>());
         reduce(aMin, minOp<scalar>());
         FatalErrorInFunction
             << alpha1.name() << " left [0, 1) after the phase-fraction solve at t = "
@@ -58,11 +58,10 @@
             << exit(FatalError);
     }
 
-    const scalar alpha1Now(gMax(alpha1.primitiveField()));
-    if (alpha1Now > alpha1Ceiling)
+    if (aMax > alpha1Ceiling)
     {
         FatalErrorInFunction
-            << alpha1.name() << " reached " << alpha1Now << " at t = "
+            << alpha1.name() << " reached " << aMax << " at t = "
             << runTime.timeName() << ", above alphaMax " << phase1.alphaMax()
             << " (initial packing " << alpha1StartMax << ") by more than alphaMaxExcess "
             << alpha1MaxExcess << " (PIMPLE): the bed is being compacted past any packing"

@@ -98,6 +98,7 @@ Foam::kineticTheoryModels::frictionalStressModels::vibroBedFrictionalStress::
 faceAveragedD
 (
     const volVectorField& U,
+    const volTensorField& gradU,
     const volSymmTensorField& Dcell
 )
 {
@@ -105,7 +106,7 @@ faceAveragedD
 
     // Face gradient: interpolated cell gradient, normal part made compact
     const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
-    surfaceTensorField gradUf(fvc::interpolate(fvc::grad(U)));
+    surfaceTensorField gradUf(fvc::interpolate(gradU));
     gradUf += nf*(fvc::snGrad(U) - (nf & gradUf));
 
     const surfaceSymmTensorField Sf(dev(symm(gradUf)));
@@ -437,7 +438,12 @@ field
         ThetaWarned_ = true;
     }
 
-    // Strain rate
+    // Strain rate (one cell gradient, shared by the face-averaged form)
+    tmp<volTensorField> tgradU;
+    if (!DPtr || faceAveragedStrainRate_)
+    {
+        tgradU = fvc::grad(phase.U());
+    }
     tmp<volSymmTensorField> tD;
     if (DPtr)
     {
@@ -445,11 +451,11 @@ field
     }
     else
     {
-        tD = symm(fvc::grad(phase.U()));
+        tD = symm(tgradU());
     }
     if (faceAveragedStrainRate_)
     {
-        tD = faceAveragedD(phase.U(), tD());
+        tD = faceAveragedD(phase.U(), tgradU(), tD());
     }
     const volSymmTensorField& D = tD();
 

@@ -162,10 +162,12 @@ protected:
         void checkDictAlphaLimits() const;
 
         //- Cell tensor with tr = tr(Dcell) and S:S = the face-area average
-        //  of the face S:S of U (only these two invariants are used)
+        //  of the face S:S of U, from its cell gradient gradU (only these
+        //  two invariants are used)
         static tmp<volSymmTensorField> faceAveragedD
         (
             const volVectorField& U,
+            const volTensorField& gradU,
             const volSymmTensorField& Dcell
         );
 
