@@ -61,10 +61,10 @@ def test_gamma_above_one_lifts_the_bed(stability_results, tmp_path, model):
     r = _run(stability_results, tmp_path, "liftoff", model)
     assert r.status == scenes.SURVIVED, r.reason
     bm = scenes.read_bed_monitor(Path(r.case))
-    dp = bm[:, 3]
+    dp = bm["dp"]
     assert dp.max() > 200.0                            # the bed's weight is carried by the gas
     assert dp.min() < -0.1 * dp.max()                  # lift-off: suction under the bed
-    assert bm[:, 7].max() > bm[0, 7]                   # the bed surface rises
+    assert bm["hThreshold"].max() > bm["hThreshold"][0]   # the bed surface rises
 
 
 def test_dem_overlap_relaxes_and_escape_loses_every_particle(stability_results, tmp_path):
@@ -113,7 +113,7 @@ def test_two_ranks_give_the_serial_answer(tmp_path):
         runs[n] = scenes.read_bed_monitor(Path(r.case))
     assert (Path(r.case) / "processor1").is_dir()
     serial, parallel = runs[1], runs[2]
-    assert serial.shape == parallel.shape and serial.shape[0] > 50
-    for col in (3, 5, 6, 7):                    # dp, Ms, bed heights (inventory, threshold)
-        scale = np.abs(serial[:, col]).max()
-        assert np.allclose(parallel[:, col], serial[:, col], rtol=0, atol=1e-4 * scale), col
+    assert serial["Time"].shape == parallel["Time"].shape and serial["Time"].shape[0] > 50
+    for col in ("dp", "Ms", "hInventory", "hThreshold"):
+        scale = np.abs(serial[col]).max()
+        assert np.allclose(parallel[col], serial[col], rtol=0, atol=1e-4 * scale), col
