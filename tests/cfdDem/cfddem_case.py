@@ -57,6 +57,7 @@ class CfdDemCase:
     decompose: tuple[int, int, int] = (1, 2, 1)   # simple decomposition of the gas mesh
     processors: str = ""                   # LIGGGHTS 'processors' grid, e.g. "2 1 1"; "": its own
     fv_solution: str = ""                  # system/fvSolution text; "": FV_SOLUTION (tight)
+    record_forces: bool = False            # couplingProperties recordForces (forceRecord/)
 
     # ------------------------------------------------------------------ files
     def write(self, case: Path) -> Path:
@@ -164,6 +165,7 @@ coarseGrainingFactor    {self.coarse_graining};
 minVoidFraction         0.2;
 rayleighFraction        {self.rayleigh_fraction};
 particleDumpInterval    0;
+recordForces            {"on" if self.record_forces else "off"};
 """
 
     def _field_u(self) -> str:
@@ -284,6 +286,43 @@ thermo 10000
 thermo_modify lost ignore norm no
 {dump}{self.extra_liggghts}
 """
+
+
+def liggghts_replay_script(case: Path, output_dir: Path, read_only: bool = False) -> str:
+    """A plain LIGGGHTS input that replays the DEM side of a finished coupled run of `case`
+    (run with recordForces on): its own script, then per coupling interval the recorded
+    fluid forces (fix addforce from atomfile variables) and gravity (fix gravity from
+    file variables), in the same 'run N pre no post no' chunks.  Fix order as in the
+    coupled run (script, fluid force, gravity), so each particle's force is summed in the
+    same order.  Files the script writes go to output_dir.  read_only: the same script
+    without the runs (what reading the record costs)."""
+    case = Path(case)
+    record = case / "forceRecord"
+    info = dict(line.split() for line in (record / "info").read_text().splitlines())
+    interval = int(info["couplingInterval"])
+    n_intervals = len((record / "gm.txt").read_text().split())
+    if n_intervals == 0:
+        raise ValueError(f"{record}: no coupling interval recorded")
+    var = "".join(f"variable vibroBed_r{c} atomfile {record / (c + '.atom')}\n"
+                  for c in ("fx", "fy", "fz"))
+    var += "".join(f"variable vibroBed_rg{c} file {record / ('g' + c + '.txt')}\n"
+                   f"variable vibroBed_g{c} equal v_vibroBed_rg{c}\n" for c in "xyzm")
+    return (
+        f"variable vibroBed_case string {output_dir}\n"
+        + (case / "in.liggghts").read_text()
+        + "\n# vibroBed replay of the coupled run's forces\n" + var
+        + "fix vibroBedReplay all addforce v_vibroBed_rfx v_vibroBed_rfy v_vibroBed_rfz\n"
+        "fix vibroBedGravity all gravity v_vibroBed_gm vector v_vibroBed_gx v_vibroBed_gy "
+        "v_vibroBed_gz\n"
+        f"variable vibroBed_k loop {n_intervals}\n"
+        "label vibroBed_interval\n"
+        + ("" if read_only else f"run {interval} pre no post no\n") +
+        # 'next' takes variables of one style at a time
+        "next vibroBed_rfx vibroBed_rfy vibroBed_rfz\n"
+        "next vibroBed_rgx vibroBed_rgy vibroBed_rgz vibroBed_rgm\n"
+        "next vibroBed_k\n"
+        "jump SELF vibroBed_interval\n"
+    )
 
 
 FV_SCHEMES = HEADER.format(cls="dictionary", obj="fvSchemes") + """

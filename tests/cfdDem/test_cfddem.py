@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from cfddem_case import (
-    DRAG_LAWS, CfdDemCase, ergun_gradient, read_internal_field, read_probes,
-    read_text_dump, terminal_velocity,
+    DRAG_LAWS, CfdDemCase, ergun_gradient, liggghts_replay_script, read_internal_field,
+    read_probes, read_text_dump, terminal_velocity,
 )
 
 pytestmark = pytest.mark.foam
@@ -222,3 +222,35 @@ def test_coarse_grained_parcel_settles_like_its_physical_particles(cfddem_run):
     slip = U[int(row[2] / 2e-3), 1] - row[5]
     assert slip == pytest.approx(w_phys, rel=0.005)
     assert abs(slip - w_parcel) > 0.5 * w_phys  # not the terminal speed of a 120 um sphere
+
+
+@pytest.mark.parametrize("np_", [1, pytest.param(2, marks=pytest.mark.mpi)])
+def test_liggghts_replay_of_recorded_forces_follows_the_coupled_run(cfddem_run, run_foam,
+                                                                    tmp_path, np_):
+    """recordForces writes what LIGGGHTS received per coupling interval; LIGGGHTS alone
+    replaying it moves a fluidized bed exactly as the coupled run did.  This also checks
+    that the forces set before the first interval act during it (LIGGGHTS' first set-up
+    used to clear them)."""
+    steps = 2000
+    par = dict(decompose=(np_, 1, 1), processors=f"{np_} 1 1") if np_ > 1 else {}
+    case, _ = cfddem_run(CfdDemCase(
+        u_in=1.3, size=(8.4e-3, 42e-3, 8.4e-3), cells=(4, 20, 4), bed_height=8.4e-3,
+        end_time=steps * 1e-5, write_interval=steps * 1e-5, record_forces=True,
+        dump_text_every=steps // 2, **par), np_=np_)
+    assert len((case / "forceRecord" / "gm.txt").read_text().split()) == steps // 10
+    replay = tmp_path / "replay"
+    replay.mkdir()
+    (replay / "in.replay").write_text(liggghts_replay_script(case, replay))
+    mpi = (["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)]
+           if np_ > 1 else [])
+    run_foam(mpi + ["liggghts", "-in", "in.replay", "-screen", "screen.txt", "-log",
+                    "log.txt"], cwd=replay)
+    for n in (steps // 2, steps):
+        coupled = read_text_dump(case / f"particles_{n}.txt")
+        alone = read_text_dump(replay / f"particles_{n}.txt")
+        assert coupled.shape == alone.shape == (512, 8)
+        assert np.array_equal(coupled[:, 0], alone[:, 0])
+        # the gas has moved the bed (not a resting lattice) ...
+        assert np.abs(coupled[:, 5]).max() > 0.01
+        # ... and the replay is the same motion, to the dump's 6 digits
+        assert np.allclose(alone[:, 1:7], coupled[:, 1:7], rtol=1e-5, atol=1e-9)

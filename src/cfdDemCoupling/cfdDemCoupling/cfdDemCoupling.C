@@ -12,6 +12,7 @@
 #include "OSspecific.H"
 #include "mathematicalConstants.H"
 #include "zeroGradientFvPatchFields.H"
+#include "Switch.H"
 
 // * * * * * * * * * * * * * * * Private Functions * * * * * * * * * * * * //
 
@@ -222,6 +223,19 @@ Foam::cfdDemCoupling::cfdDemCoupling
             << dir/"post" << endl;
     }
 
+    if (dict_.getOrDefault<Switch>("recordForces", false))
+    {
+        record_.reset
+        (
+            new forceRecord
+            (
+                dir/"forceRecord", couplingInterval_, dem_->timeStep()
+            )
+        );
+        Info<< "CFD-DEM: recording forces and gravity per coupling interval"
+            << " to " << dir/"forceRecord" << endl;
+    }
+
     // keep the old-time void fraction for ddt(voidfraction)
     voidfraction_.oldTime();
 
@@ -253,6 +267,7 @@ void Foam::cfdDemCoupling::evolve(const vector& gEff)
     const double t0 = MPI_Wtime();
     timers_.start("DEM");
     dem_->setGravity(gEff);
+    if (record_.valid()) record_->write(gEff);
     dem_->run(couplingInterval_);
     timers_.stop("DEM");
     tDEM_ += MPI_Wtime() - t0;
@@ -417,6 +432,7 @@ void Foam::cfdDemCoupling::sendForces
     vectorField Fv(parts_.size());
     forAll(Fv, i) Fv[i] = vector(F[3*i], F[3*i + 1], F[3*i + 2]);
     dem_->setForces(parts_, Fv);
+    if (record_.valid()) record_->setForces(parts_.tag, Fv);
     timers_.stop("setForces");
     tExchange_ += MPI_Wtime() - t0;
 }

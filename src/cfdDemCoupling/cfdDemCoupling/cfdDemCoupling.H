@@ -36,6 +36,7 @@ Usage
     rayleighFraction        0.2;    // stop if dt_DEM > this * t_Rayleigh
     // youngsModulus 5e6; poissonsRatio 0.3;  // else read from LIGGGHTS
     particleDumpInterval    0;      // [s], 0: none; dump custom/vtk to post/
+    recordForces            off;    // on: forceRecord/ (see forceRecord.H)
     \endverbatim
 \*---------------------------------------------------------------------------*/
 
@@ -50,6 +51,7 @@ Usage
 #include "dragModel.H"
 #include "pressureGradientForce.H"
 #include "couplingTimers.H"
+#include "forceRecord.H"
 
 namespace Foam
 {
@@ -70,6 +72,10 @@ class cfdDemCoupling
         scalar dumpInterval_;
 
         autoPtr<liggghtsBridge> dem_;
+
+        //- Per-interval forces and gravity for a LIGGGHTS-only replay
+        //  (recordForces on)
+        autoPtr<forceRecord> record_;
         autoPtr<voidFractionModel> voidFraction_;
         autoPtr<dragModel> drag_;
         pressureGradientForce pressureGradient_;

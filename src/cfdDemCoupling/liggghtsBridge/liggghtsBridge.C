@@ -64,7 +64,8 @@ Foam::liggghtsBridge::liggghtsBridge
     nPrevious_(-1),
     dragFix_(nullptr),
     loopTimes_{0, 0, 0, 0, 0, 0},
-    nBuilds_(0)
+    nBuilds_(0),
+    firstRun_(true)
 {
     int initialised = 0;
     MPI_Initialized(&initialised);
@@ -113,6 +114,12 @@ Foam::liggghtsBridge::liggghtsBridge
         "v_vibroBed_gx v_vibroBed_gy v_vibroBed_gz"
     );
 
+    // LIGGGHTS initialises the fixes (and clears "dragforce") in the set-up
+    // of its first run: do that now, so the forces the solver sets before
+    // the first coupling interval act during it (run() then recomputes the
+    // step-0 forces once, with the solver's gravity and forces)
+    command("run 0 post no");
+
     findDragFix();
 }
 
@@ -141,8 +148,12 @@ void Foam::liggghtsBridge::command(const std::string& cmd)
 
 void Foam::liggghtsBridge::run(const label nSteps)
 {
+    // "pre no" keeps the forces of the previous step; the first interval
+    // recomputes them, as the step-0 forces of run 0 had no gravity or drag
     std::ostringstream os;
-    os << "run " << nSteps << " pre no post no";
+    os << "run " << nSteps << (firstRun_ ? " pre yes" : " pre no")
+       << " post no";
+    firstRun_ = false;
     const LAMMPS_NS::bigint builds0 = lmp_->neighbor->ncalls;
     command(os.str());
     nBuilds_ += label(lmp_->neighbor->ncalls - builds0);
@@ -184,16 +195,30 @@ Foam::label Foam::liggghtsBridge::timeStepIndex() const
 }
 
 
-void Foam::liggghtsBridge::setGravity(const vector& g)
+Foam::FixedList<Foam::scalar, 4> Foam::liggghtsBridge::gravityWords
+(
+    const vector& g
+)
 {
     const scalar m = mag(g);
     const vector e = (m > VSMALL) ? g/m : vector(0, 0, -1);
+    return FixedList<scalar, 4>({e.x(), e.y(), e.z(), m});
+}
+
+
+void Foam::liggghtsBridge::setGravity(const vector& g)
+{
+    const FixedList<scalar, 4> w = gravityWords(g);
+    const char* names[4] =
+        {"vibroBed_gx", "vibroBed_gy", "vibroBed_gz", "vibroBed_gm"};
     std::ostringstream os;
     os << std::setprecision(17);
-    os.str(""); os << "variable vibroBed_gx equal " << e.x(); command(os.str());
-    os.str(""); os << "variable vibroBed_gy equal " << e.y(); command(os.str());
-    os.str(""); os << "variable vibroBed_gz equal " << e.z(); command(os.str());
-    os.str(""); os << "variable vibroBed_gm equal " << m; command(os.str());
+    for (int k = 0; k < 4; ++k)
+    {
+        os.str("");
+        os << "variable " << names[k] << " equal " << w[k];
+        command(os.str());
+    }
 }
 
 

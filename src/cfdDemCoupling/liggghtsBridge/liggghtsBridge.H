@@ -31,6 +31,7 @@ Description
 #include "particleSet.H"
 #include "fileName.H"
 #include "vector.H"
+#include "FixedList.H"
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ class liggghtsBridge
         //- Neighbour-list builds during run() (LIGGGHTS resets its own
         //  count at every init, e.g. write_restart)
         label nBuilds_;
+
+        //- No coupling interval has run yet
+        bool firstRun_;
 
         //- Exchange buffers, kept between coupling steps
         std::vector<double> sendBuf_, recvBuf_;
@@ -108,6 +112,10 @@ public:
 
         //- Set the gravity vector (fix vibroBedGravity)
         void setGravity(const vector& g);
+
+        //- The values setGravity hands to LIGGGHTS (printed with 17
+        //  digits): direction x, y, z and magnitude
+        static FixedList<scalar, 4> gravityWords(const vector& g);
 
         //- Gather every particle to every rank; returns the number lost
         //  since the previous gather (>= 0)
