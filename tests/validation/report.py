@@ -587,8 +587,8 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
         L += ["", "## 7. Notes and figure descriptions (tests/validation/" + notes.name + ")", "",
               notes.read_text().strip(), ""]
     L += ["", "## All runs", "",
-          "Solver build = modification time (UTC) of the solver executable when the run started "
-          "when the run started.", "",
+          "Solver build = modification time (UTC) of the solver executable when the run started.",
+          "",
           "| run | scenes | cells | simulated s | solver clock s | "
           "cpu s | clock s per simulated s | finished | solver build | done |",
           "|---|---|---|---|---|---|---|---|---|---|"]
