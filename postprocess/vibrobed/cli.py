@@ -377,6 +377,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--title", default="vibroBed analysis")
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(handler=cmd_report)
+
+    from . import design  # sub-commands that define their own parser and handler
+    design.add_parser(sub)
     return parser
 
 

@@ -214,3 +214,38 @@ def table1_model_rows(eps_s: float = EPS_S_MEASURED, rounded_inputs: bool = Fals
             }
         )
     return rows
+
+
+# --------------------------------------------------------------------------- #
+# Design helpers: the vibration strength and the measured row of Table 1 that
+# fits a user's particles (the model's one empirical input, D_b).
+# --------------------------------------------------------------------------- #
+
+#: Particle classes of Table 1 rows (same order): sieve range [m] and density [kg/m3].
+TABLE1_PARTICLES: tuple[tuple[float, float, float], ...] = (
+    (150e-6, 212e-6, 2500.0),
+    (212e-6, 300e-6, 2500.0),
+    (400e-6, 600e-6, 2500.0),
+    (400e-6, 600e-6, 4100.0),
+    (400e-6, 600e-6, 6000.0),
+)
+
+
+def vibration_strength(amplitude: ArrayLike, frequency: ArrayLike, g: float = GRAVITY) -> ArrayLike:
+    """Gamma = A (2 pi f)^2 / g: peak container acceleration over gravity (> 1 lifts the bed off)."""
+    return np.asarray(amplitude) * (2.0 * np.pi * np.asarray(frequency)) ** 2 / g
+
+
+def nearest_table1_row(d_p: float, rho_p: float) -> tuple[int, float]:
+    """Index of the Table 1 particle class closest to (d_p, rho_p), and that distance.
+
+    Distance = sqrt(ln(d_p / d_row)^2 + ln(rho_p / rho_row)^2), d_row the geometric
+    mean of the row's sieve range: a factor e in either size or density counts 1.
+    """
+    _check_positive("particle diameter d_p", d_p)
+    _check_positive("particle density rho_p", rho_p)
+    table = np.asarray(TABLE1_PARTICLES)
+    d_row = np.sqrt(table[:, 0] * table[:, 1])
+    distance = np.hypot(np.log(d_p / d_row), np.log(rho_p / table[:, 2]))
+    index = int(np.argmin(distance))
+    return index, float(distance[index])
