@@ -1,9 +1,23 @@
-"""vibroBed: one streaming pass over a run's frames -> correlation, bubbles, figures, summaries.
+"""vibroBed: two streaming passes over a run's frames -> correlation, bubbles, figures, summaries.
 
-Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.  Frames
-are read once; the correlator keeps the frames within the largest lag, the
-bubble statistics keep running sums, and the snapshot strip keeps a handful
-of frames: memory is independent of the run length.
+Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.
+
+1. First pass (when the window is found from the frames or r is computed):
+   the bed surface of every frame (:func:`vibrobed.frames.bed_surface_height`)
+   and the running sum for the time-mean field <G>_t.  The frames analysed are
+   those within [start_time, end_time]; the lowest surface and the time mean are
+   taken over those after the spin-up (all of them if none is).
+2. The window: by default the bed window (full width, from a margin above the
+   distributor to a margin below the lowest surface), so that every r measures
+   the bed's structure and not the bed/freeboard contrast of a moving surface;
+   'full' keeps the whole frame, a window given by the user is used as it is.
+3. Second pass on the window: correlation (r and the fluctuation r), bubbles,
+   snapshots.
+
+Memory is independent of the run length: the correlator keeps the frames
+within the largest lag, the bubble statistics keep running sums, the snapshot
+strip a handful of frames, the first pass one summed frame and one surface
+height per frame.
 
 License: GPL-3.0-or-later
 """
@@ -13,13 +27,18 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import numpy as np
+
 from . import plots
 from .bubbles import BubbleStatistics, DetectionSettings, TrackingSettings, table1_row
-from .correlation import PeriodicCorrelator
+from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator
 from .errors import VibrobedError
-from .frames import Frame
+from .frames import BedWindowSettings, Frame, Window, bed_surface_height, bed_window
 from .report import SUMMARY_NAME, write_csv, write_json
 from .sources import FrameSource
+
+#: Window modes: 'auto' = 'bed' unless the source's grid is a window the user gave.
+WINDOW_MODES = ("auto", "bed", "full")
 
 
 @dataclass
@@ -40,6 +59,78 @@ class AnalysisSettings:
     extra_parameters: dict = field(default_factory=dict)  # recorded in summary.json (sweeps)
     start_time: float = float("-inf")
     end_time: float = float("inf")
+    window_mode: str = "auto"
+    bed_window: BedWindowSettings = field(default_factory=BedWindowSettings)
+    variance_floor: float = DEFAULT_VARIANCE_FLOOR
+
+
+@dataclass
+class FirstPass:
+    """Per-frame bed surfaces and the time-mean field of the analysed frames."""
+
+    times: np.ndarray
+    surfaces: np.ndarray  # [m], one per frame read
+    late: np.ndarray  # frames after the spin-up (those the window and the mean are taken over)
+    time_mean: np.ndarray  # on the source grid
+
+    @property
+    def used(self) -> np.ndarray:
+        return self.late if self.late.any() else np.ones_like(self.late)
+
+
+def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") -> FirstPass:
+    """Bed surface of every frame in the time range, and <G>_t over those after the spin-up."""
+    from tqdm import tqdm
+
+    gas_is_bright = not settings.detection.dark_bubbles
+    times, surfaces, late = [], [], []
+    total_late = total_all = None
+    with tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=desc or "surfaces",
+              leave=False) as progress:
+        for frame in source:
+            progress.update()
+            if not settings.start_time <= frame.time <= settings.end_time:
+                continue
+            times.append(frame.time)
+            surfaces.append(bed_surface_height(frame, gas_is_bright))
+            late.append(frame.time >= settings.spin_up)
+            data = frame.data.astype(np.float64)
+            total_all = data if total_all is None else total_all + data
+            if late[-1]:
+                total_late = data.copy() if total_late is None else total_late + data
+    if not times:
+        raise VibrobedError("missing frames: no frame was read")
+    late_array = np.asarray(late, dtype=bool)
+    mean = total_late / late_array.sum() if total_late is not None else total_all / len(times)
+    return FirstPass(np.asarray(times), np.asarray(surfaces), late_array, mean)
+
+
+def window_mode(source: FrameSource, settings: AnalysisSettings) -> str:
+    """'bed' or 'full': the settings' mode with 'auto' resolved for this source."""
+    if settings.window_mode not in WINDOW_MODES:
+        raise VibrobedError(f"unknown window mode '{settings.window_mode}' (choose from {', '.join(WINDOW_MODES)})")
+    if settings.window_mode == "auto":
+        return "full" if source.window_given else "bed"
+    return settings.window_mode
+
+
+def choose_window(source: FrameSource, settings: AnalysisSettings, first: FirstPass | None) -> Window:
+    """The analysis window of the source's frames (see the module text)."""
+    mode = window_mode(source, settings)
+    surfaces = None if first is None else first.surfaces[first.used]
+    stats = None if surfaces is None else {"min": float(surfaces.min()), "mean": float(surfaces.mean()),
+                                           "max": float(surfaces.max()), "count": int(surfaces.size)}
+    if mode == "full":
+        if source.window_given:
+            return Window.whole(source.grid, "given", "the window given (--window)", stats)
+        return Window.whole(source.grid, "full", "the whole frame (window mode full)", stats)
+    if first is None:
+        raise VibrobedError("the bed window needs the first pass over the frames")
+    where = (f"surfaces of the {int(first.late.sum())} frames after the spin-up" if first.late.any()
+             else f"surfaces of all {first.late.size} frames (none after the spin-up)")
+    if source.window_given:
+        where += ", inside the window given (--window)"
+    return bed_window(source.grid, surfaces, settings.bed_window, where)
 
 
 class _SnapshotPicker:
@@ -68,33 +159,47 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     if settings.correlate and not settings.frequency:
         raise VibrobedError("the correlation needs the vibration frequency: pass --frequency")
     period = 1.0 / settings.frequency if settings.frequency else None
-    correlator = (PeriodicCorrelator(period, settings.lags_in_periods, settings.interpolate, settings.time_tolerance)
+    needs_first = window_mode(source, settings) == "bed" or settings.correlate
+    first = first_pass(source, settings, f"{name} surfaces" if name else "") if needs_first else None
+    window = choose_window(source, settings, first)
+    rows_, cols_ = window.rows, window.columns
+    correlator = (PeriodicCorrelator(period, settings.lags_in_periods, settings.interpolate, settings.time_tolerance,
+                                     first.time_mean[rows_[0]:rows_[1], cols_[0]:cols_[1]],
+                                     settings.variance_floor)
                   if settings.correlate else None)
     statistics = []
     if settings.bubbles:
         for threshold in settings.thresholds:
             detection = replace(settings.detection, gas_threshold=threshold)
-            statistics.append(BubbleStatistics(detection, settings.tracking, source.grid.pixel_size, settings.spin_up))
+            statistics.append(BubbleStatistics(detection, settings.tracking, window.grid.pixel_size, settings.spin_up))
     picker = _SnapshotPicker(settings.snapshots if settings.bubbles else 0,
                              None if period is None else 0.5 * period, settings.spin_up)
     frames_read = 0
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
                     leave=False)
     try:
-        for frame in source:
+        for full in source:
             progress.update()
-            if not settings.start_time <= frame.time <= settings.end_time:
+            if not settings.start_time <= full.time <= settings.end_time:
                 continue
+            surface = None
+            if first is not None:
+                if frames_read >= first.times.size or abs(first.times[frames_read] - full.time) > 1e-9 * max(
+                        1.0, abs(full.time)):
+                    raise VibrobedError(f"inconsistent frames: the second reading of the source gave a frame at "
+                                        f"t={full.time:g} s the first did not")
+                surface = float(first.surfaces[frames_read]) if window.mode == "bed" else None
             frames_read += 1
+            frame = full if window.is_whole else full.cropped(window)
             if correlator is not None:
                 correlator.push(frame)
             if statistics:
                 keep = picker.wants(frame)
-                found = statistics[0].push(frame, keep_labels=keep)
+                found = statistics[0].push(frame, keep_labels=keep, surface_height=surface)
                 for extra in statistics[1:]:
-                    extra.push(frame)
+                    extra.push(frame, surface_height=surface)
                 if keep:
-                    picker.keep(frame, found)
+                    picker.keep(full, found)
     finally:
         progress.close()
     if frames_read == 0:
@@ -105,11 +210,16 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         "name": name,
         "source": source.description,
         "grid": source.grid.as_dict(),
+        "window": window.as_dict(),
         "frames": frames_read,
         "parameters": {**settings.extra_parameters, "frequency": settings.frequency, "spin_up": settings.spin_up,
                        "eps_s": settings.eps_s},
         "figures": [],
     }
+    if first is not None:
+        write_csv(output / "bed_surface.csv",
+                  [{"t": t, "surface": h, "after_spin_up": int(late)}
+                   for t, h, late in zip(first.times.tolist(), first.surfaces.tolist(), first.late.tolist())])
     if correlator is not None:
         rows = correlator.rows()
         summary["correlation"] = correlator.summary(settings.spin_up)
@@ -119,8 +229,9 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                 f"{max(settings.lags_in_periods):g} periods"
             )
         write_csv(output / "correlation.csv", rows)
-        write_json(output / "correlation.json", summary["correlation"])
-        plots.correlation_series(rows, output / "correlation.png", settings.spin_up, name)
+        write_json(output / "correlation.json", {**summary["correlation"], "window": summary["window"]})
+        plots.correlation_series(rows, output / "correlation.png", settings.spin_up,
+                                 f"{name} ({window.mode} window)".strip())
         summary["figures"].append("correlation.png")
     if statistics:
         results = [s.summary() for s in statistics]
@@ -129,7 +240,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         summary["sensitivity"] = sorted(({k: v for k, v in r.items() if k != "histogram"} for r in results),
                                         key=lambda r: r["gas_threshold"])
         summary["table1"] = table1_row(primary, settings.eps_s)
-        write_json(output / "bubbles.json", {"thresholds": results})
+        write_json(output / "bubbles.json", {"thresholds": results, "window": summary["window"]})
         write_csv(output / "bubble_sizes.csv",
                   [{"D_low": lo, "D_high": hi, "count": c}
                    for lo, hi, c in zip(primary["histogram"]["edges"][:-1], primary["histogram"]["edges"][1:],
@@ -139,7 +250,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                                     output / "bubble_sizes.png", f"{name} threshold {primary['gas_threshold']:g}")
         summary["figures"].append("bubble_sizes.png")
         if picker.kept:
-            plots.snapshot_strip(picker.kept, output / "snapshots.png", name)
+            plots.snapshot_strip(picker.kept, output / "snapshots.png", name, window)
             summary["figures"].append("snapshots.png")
     write_json(output / SUMMARY_NAME, summary)
     return summary

@@ -1,11 +1,14 @@
-"""vibroBed: bubble detection, tracking and spacing statistics (SPEC §5).
+"""vibroBed: bubble detection, tracking and spacing statistics.
 
 Per frame
 - gas mask: gas fraction 1 - alpha_s above a threshold (0.7/0.8/0.85 are all in
   the literature), or for camera images a grey level (given, or Otsu's);
 - connected regions (8-connectivity, opencv); regions touching the distributor
-  (bottom edge of the window) or connected to the freeboard / top edge (the free
-  surface, found per frame) are dropped, and so are tiny ones;
+  (bottom edge of the window) or the top edge of the window are dropped, and so
+  are tiny ones.  With a window reaching into the freeboard, the gas touching the
+  top edge is the freeboard and the bubbles erupting into it; with the bed window
+  (top below the lowest bed surface) it is the bubbles the window cuts, whose
+  size is unknown, exactly as at the distributor edge;
 - D_b = sqrt(4 A_b / pi) from the region area A_b, centroid (x, y);
 - rows: bubbles sorted by height, a new row where the height gap exceeds half
   the median diameter; lambda_H = centre distance of horizontal neighbours in a
@@ -309,7 +312,10 @@ class BubbleStatistics:
         self.histogram = np.zeros(self.histogram_edges.size - 1, dtype=np.int64)
         self.frames = 0
 
-    def push(self, frame: Frame, keep_labels: bool = False) -> Detections:
+    def push(self, frame: Frame, keep_labels: bool = False, surface_height: float | None = None) -> Detections:
+        """Detect and accumulate one frame.  ``surface_height``: the frame's bed surface
+        found elsewhere (the bed window holds no freeboard), used instead of the
+        freeboard edge the detection sees."""
         found = detect_bubbles(frame, self.detection, keep_labels)
         if frame.time < self.spin_up:
             return found
@@ -317,8 +323,9 @@ class BubbleStatistics:
         self.tracker.update(found)
         self.diameter.add(found.diameter)
         self.per_frame.add(np.array([len(found)]))
-        if found.free_surface_height is not None:
-            self.free_surface.add(np.array([found.free_surface_height]))
+        surface = found.free_surface_height if surface_height is None else surface_height
+        if surface is not None:
+            self.free_surface.add(np.array([surface]))
         self.histogram += np.histogram(found.diameter, self.histogram_edges)[0]
         spacings = row_spacings(found)
         self.lambda_h.add(spacings.horizontal)

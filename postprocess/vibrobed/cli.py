@@ -1,7 +1,7 @@
 """vibroBed: the ``vibrobed`` command line.
 
     vibrobed analyse   <case|source> [--frequency F] --output DIR   correlation + bubbles + figures
-    vibrobed correlate <source> --frequency F --output DIR          SPEC §5 r(2T), r(T)
+    vibrobed correlate <source> --frequency F --output DIR          r(2T), r(T) in the bed window
     vibrobed bubbles   <source> --output DIR                        D_b, u_b, lambda_H, lambda_V
     vibrobed theory    --Db 0.02 [--eps 0.63] [--h1c H] [--table1]  SPEC §4 model
     vibrobed plot      frictional|sweep|rt|histogram ...            figures from files
@@ -23,6 +23,8 @@ from pathlib import Path
 
 from . import __version__, plots, theory
 from .analysis import AnalysisSettings, run_analysis
+from .correlation import DEFAULT_VARIANCE_FLOOR
+from .frames import BedWindowSettings
 from .bubbles import DEFAULT_THRESHOLDS, DetectionSettings, check_threshold
 from .errors import VibrobedError
 from .foamdict import frame_motion_frequency, frame_motion_start
@@ -48,7 +50,8 @@ def _add_source_arguments(parser: argparse.ArgumentParser) -> None:
                        help="treat --field as a gas fraction (frames hold 1 - value)")
     group.add_argument("--series", type=Path, help="the .series file to use when a case has several")
     group.add_argument("--window", type=float, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
-                       help="analysis window [m] (default: mesh or image extent)")
+                       help="analysis window [m] (default: the bed window found in the mesh or image extent; "
+                            "particle dumps: the binning window)")
     group.add_argument("--pixel-size", type=float, help="analysis pixel size [m] (default 1e-3 for VTK)")
     group.add_argument("--start", type=float, default=-math.inf, help="first frame time to read [s]")
     group.add_argument("--end", type=float, default=math.inf, help="last frame time to read [s]")
@@ -60,6 +63,20 @@ def _add_source_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--origin", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"),
                        help="images/video: position [m] of the image's bottom-left corner")
     group.add_argument("--fps", type=float, help="images: frame rate [1/s] (video: overrides the file's)")
+
+
+def _add_window_arguments(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("bed window")
+    group.add_argument("--window-mode", choices=("bed", "full"), default=None,
+                       help="bed: the full width from a margin above the distributor to a margin below the lowest "
+                            "bed surface after the spin-up (default without --window; with --window: searched "
+                            "inside it); full: the whole frame or the --window (the default with --window)")
+    group.add_argument("--distributor-margin", type=float, default=None, metavar="M",
+                       help="bed window: metres above the bottom of the frames (default 2 pixels)")
+    group.add_argument("--surface-margin", type=float, default=None, metavar="M",
+                       help="bed window: metres below the lowest bed surface (default 2 pixels)")
+    group.add_argument("--wall-margin", type=float, default=0.0, metavar="M",
+                       help="bed window: metres from each side wall (default 0)")
 
 
 def _add_output_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
@@ -74,7 +91,7 @@ def _add_output_arguments(parser: argparse.ArgumentParser, required: bool = True
 
 
 def _add_correlation_arguments(parser: argparse.ArgumentParser, frequency_required: bool) -> None:
-    group = parser.add_argument_group("correlation (SPEC §5)")
+    group = parser.add_argument_group("correlation")
     group.add_argument("--frequency", type=float, required=frequency_required,
                        help="vibration frequency f [Hz]; lags are multiples of T = 1/f")
     group.add_argument("--spin-up", type=float, default=None,
@@ -86,10 +103,13 @@ def _add_correlation_arguments(parser: argparse.ArgumentParser, frequency_requir
                        help="interpolate linearly when a lag falls between frames (default: refuse)")
     group.add_argument("--time-tolerance", type=float,
                        help="how close [s] a frame must be to t + lag (default 5%% of the frame interval)")
+    group.add_argument("--variance-floor", type=float, default=DEFAULT_VARIANCE_FLOOR,
+                       help="r is undefined for a frame whose pixel standard deviation in the window is below this "
+                            f"fraction of its mean (default {DEFAULT_VARIANCE_FLOOR:g})")
 
 
 def _add_bubble_arguments(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("bubbles (SPEC §5)")
+    group = parser.add_argument_group("bubbles")
     group.add_argument("--threshold", type=float, default=0.8, help="gas fraction of a bubble pixel (default 0.8)")
     group.add_argument("--sensitivity", type=float, nargs="*", default=list(DEFAULT_THRESHOLDS),
                        help="further thresholds reported for sensitivity (default 0.7 0.8 0.85)")
@@ -113,13 +133,17 @@ def _source_options(args: argparse.Namespace) -> SourceOptions:
 
 def _settings(args: argparse.Namespace, correlate: bool, bubbles: bool, frequency: float | None) -> AnalysisSettings:
     settings = AnalysisSettings(frequency=frequency, correlate=correlate, bubbles=bubbles,
-                                progress=not args.quiet, start_time=args.start, end_time=args.end)
+                                progress=not args.quiet, start_time=args.start, end_time=args.end,
+                                window_mode=args.window_mode or "auto",
+                                bed_window=BedWindowSettings(args.distributor_margin, args.surface_margin,
+                                                             args.wall_margin))
     if frequency:
         settings.spin_up = 5.0 / frequency if getattr(args, "spin_up", None) is None else args.spin_up
         if correlate:
             settings.lags_in_periods = tuple(args.lags)
             settings.interpolate = args.interpolate
             settings.time_tolerance = args.time_tolerance
+            settings.variance_floor = args.variance_floor
     elif getattr(args, "spin_up", None) is not None:
         settings.spin_up = args.spin_up
     if bubbles:
@@ -189,8 +213,18 @@ def _fmt(stat: dict | None, scale: float = 1.0, unit: str = "", digits: int = 3)
 
 def _print_summary(summary: dict) -> None:
     print(f"{summary['name']}: {summary['frames']} frames from {summary['source']}")
-    for label, stat in summary.get("correlation", {}).get("r", {}).items():
-        print(f"  r({label}) = {_fmt(stat)}")
+    w = summary["window"]
+    print(f"  window ({w['mode']}) x {w['x0']:.4g}..{w['x1']:.4g} m, y {w['y0']:.4g}..{w['y1']:.4g} m "
+          f"({w['nx']} x {w['ny']} pixels): {w['how']}")
+    if w.get("surface"):
+        surface = w["surface"]
+        print(f"  bed surface y = {surface['min']:.4g} / {surface['mean']:.4g} / {surface['max']:.4g} m "
+              f"(min/mean/max over {surface['count']} frames)")
+    correlation = summary.get("correlation", {})
+    for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r")):
+        for label, stat in correlation.get(key, {}).items():
+            undefined = stat.get("undefined_after_spin_up", 0)
+            print(f"  {text}({label}) = {_fmt(stat)}" + (f", {undefined} pairs undefined" if undefined else ""))
     b = summary.get("bubbles")
     if b:
         print(f"  D_b = {_fmt(b['D_b'], 1000, ' mm')}, u_b = {_fmt(b['u_b'], 1, ' m/s')}")
@@ -318,25 +352,31 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
 
     p = sub.add_parser("analyse", aliases=["analyze"], help="correlation + bubbles + figures for one run",
-                       description="Correlation (SPEC §5), bubble statistics and figures of one case or source. "
-                                   "For a case folder the vtkWrite output under postProcessing/ is found and the "
-                                   "frequency read from constant/frameMotionProperties unless given.")
+                       description="Correlation r and fluctuation r, bubble statistics and figures of one case or "
+                                   "source, in the bed window by default. For a case folder the vtkWrite output "
+                                   "under postProcessing/ is found and the frequency read from "
+                                   "constant/frameMotionProperties unless given.")
     _add_source_arguments(p)
+    _add_window_arguments(p)
     _add_correlation_arguments(p, frequency_required=False)
     _add_bubble_arguments(p)
     _add_output_arguments(p)
     p.set_defaults(handler=cmd_analyse)
 
     p = sub.add_parser("correlate", help="Pearson r between frames 2T (and T) apart",
-                       description="SPEC §5 correlation coefficient r(t) at lags of whole periods.")
+                       description="Pearson r(t) and fluctuation r(t) at lags of whole periods, in the bed window "
+                                   "by default.")
     _add_source_arguments(p)
+    _add_window_arguments(p)
     _add_correlation_arguments(p, frequency_required=False)
     _add_output_arguments(p)
     p.set_defaults(handler=cmd_correlate)
 
     p = sub.add_parser("bubbles", help="bubble sizes, rise velocity, spacing",
-                       description="Bubble detection, tracking, D_b, u_b, lambda_H, lambda_V (SPEC §5).")
+                       description="Bubble detection, tracking, D_b, u_b, lambda_H, lambda_V, in the bed window "
+                                   "by default.")
     _add_source_arguments(p)
+    _add_window_arguments(p)
     _add_bubble_arguments(p)
     p.add_argument("--frequency", type=float, help="vibration frequency [Hz] (spin-up default, snapshot spacing)")
     p.add_argument("--spin-up", type=float, default=None, help="ignore frames before this time [s]")

@@ -1,11 +1,22 @@
-"""vibroBed: Pearson correlation between frames a whole number of periods apart (SPEC §5).
+"""vibroBed: Pearson correlation between frames a whole number of periods apart.
 
     r = sum (G'_i - mean G')(G_i - mean G) / sqrt(sum (G'_i - mean G')^2 sum (G_i - mean G)^2)
 
-for a frame G at time t and G' at t + lag, means over the frame's pixels.  The
-paper's measure is lag 2/f (r = 1 for exact repetition every two periods, ~0
-for none); lag 1/f is reported beside it because a triangular lattice gives
+for a frame G at time t and G' at t + lag, means over the window's pixels.  The
+measure of Guo et al. is lag 2/f (r = 1 for exact repetition every two periods,
+~0 for none); lag 1/f is reported beside it because a triangular lattice gives
 r(2/f) >> r(1/f), while a bed that barely moves gives both close to one.
+
+Fluctuation r: the same r of g = G - <G>_t, the frame minus the time-mean field
+of the run (per pixel, over the analysed frames).  A static structure (a density
+gradient, a dense wall layer, the bed/freeboard contrast of a surface that does
+not move) is part of <G>_t and cancels, so it cannot inflate this r.
+
+Undefined pairs: a frame whose pixel standard deviation over the window is below
+``variance_floor`` x |its mean| (default 1 %) carries no structure to
+correlate; every pair with it is NaN ("undefined", counted), not the r of
+rounding noise.  The fluctuation r uses the same floor on the fluctuation's
+standard deviation (relative to the frame's mean, not the fluctuation's).
 
 Streaming: each frame is normalised once (zero mean, unit norm over its valid
 pixels) so that r is a dot product; only the frames within the largest lag
@@ -26,6 +37,9 @@ from .frames import Frame, PixelGrid, check_same_grid
 
 #: A lag target counts as "on a frame" within this fraction of the frame interval.
 DEFAULT_RELATIVE_TIME_TOLERANCE = 0.05
+
+#: A frame whose pixel standard deviation is below this fraction of |its mean| has undefined r.
+DEFAULT_VARIANCE_FLOOR = 0.01
 
 
 def pearson_r(first: np.ndarray, second: np.ndarray) -> float:
@@ -56,7 +70,8 @@ class LagSeries:
     def summary(self, spin_up: float) -> dict[str, float | int | None]:
         t = np.asarray(self.times)
         r = np.asarray(self.values)
-        after = r[(t >= spin_up) & np.isfinite(r)] if r.size else r
+        late = t >= spin_up if r.size else np.zeros(0, dtype=bool)
+        after = r[late & np.isfinite(r)] if r.size else r
         return {
             "lag": self.lag,
             "mean": float(after.mean()) if after.size else None,
@@ -66,6 +81,7 @@ class LagSeries:
             "max": float(after.max()) if after.size else None,
             "pairs_total": int(r.size),
             "pairs_undefined": int(np.count_nonzero(~np.isfinite(r))) if r.size else 0,
+            "undefined_after_spin_up": int(np.count_nonzero(late & ~np.isfinite(r))) if r.size else 0,
             "pairs_interpolated": self.interpolated,
         }
 
@@ -73,22 +89,25 @@ class LagSeries:
 @dataclass
 class _Buffered:
     time: float
-    unit: np.ndarray | None  # zero-mean unit-norm valid pixels (None: constant frame)
+    unit: np.ndarray | None  # zero-mean unit-norm valid pixels (None: below the variance floor)
+    fluctuation: np.ndarray | None  # the same of G - <G>_t (None: floor, or no time mean given)
     raw: np.ndarray | None  # kept only for interpolation
 
 
-def _normalise(values: np.ndarray, ones: np.ndarray) -> np.ndarray | None:
-    """Zero mean, unit norm, float32 (a float64 scalar would promote the whole array).
+def _mean(values: np.ndarray, ones: np.ndarray) -> float:
+    """The mean as a BLAS dot product with ones, several times faster than a reduction;
+    its float32 rounding (~1e-5 relative) changes r by far less."""
+    return float(np.dot(values, ones)) / values.size
 
-    The mean is a BLAS dot product with ones, several times faster than a
-    reduction; its float32 rounding (~1e-5 relative) changes r by far less.
-    """
-    mean = float(np.dot(values, ones)) / values.size
-    centred = values - np.float32(mean)
+
+def _normalise(values: np.ndarray, ones: np.ndarray, scale: float, floor: float) -> np.ndarray | None:
+    """Zero mean, unit norm, float32 (a float64 scalar would promote the whole array);
+    None when the standard deviation is at most ``floor`` x ``scale``."""
+    centred = values - np.float32(_mean(values, ones))
     norm = float(np.sqrt(np.dot(centred, centred)))
-    # A uniform frame leaves only float32 rounding (~1e-7 |mean|) after centring:
-    # its correlation is undefined, not whatever the rounding noise gives.
-    if norm <= 1e-5 * abs(mean) * np.sqrt(values.size) or norm == 0.0:
+    # Also a uniform frame leaves float32 rounding (~1e-7 |mean|) after centring:
+    # the 1e-5 bound keeps its r undefined even with the floor set to zero.
+    if norm == 0.0 or norm <= max(floor, 1e-5) * scale * np.sqrt(values.size):
         return None
     centred *= np.float32(1.0 / norm)
     return centred
@@ -101,6 +120,10 @@ class PeriodicCorrelator:
     on a written frame (within ``time_tolerance`` seconds; default 5 % of the
     frame interval) raises FrameTimeError, or, with ``interpolate``, pairs the
     frame with a linear interpolation of its two neighbours in time.
+
+    ``time_mean``: the time-mean field <G>_t on the frames' grid; with it the
+    fluctuation r is computed too (:attr:`fluctuation_series`).
+    ``variance_floor``: see the module text.
     """
 
     def __init__(
@@ -109,15 +132,25 @@ class PeriodicCorrelator:
         lags_in_periods: tuple[float, ...] = (2.0, 1.0),
         interpolate: bool = False,
         time_tolerance: float | None = None,
+        time_mean: np.ndarray | None = None,
+        variance_floor: float = DEFAULT_VARIANCE_FLOOR,
     ) -> None:
         if not (period > 0 and np.isfinite(period)):
             raise VibrobedError(f"the vibration period must be positive, got {period}")
+        if not variance_floor >= 0:
+            raise VibrobedError(f"the variance floor must not be negative, got {variance_floor}")
         self.period = period
         self.interpolate = interpolate
         self.time_tolerance = time_tolerance
+        self.variance_floor = variance_floor
+        self._time_mean = None if time_mean is None else np.asarray(time_mean)
+        self._time_mean_values: np.ndarray | None = None
         self.series = [
             LagSeries(n * period, f"{n:g}T") for n in sorted(lags_in_periods, reverse=True)
         ]
+        self.fluctuation_series = (
+            [LagSeries(s.lag, s.label) for s in self.series] if self._time_mean is not None else []
+        )
         self._max_lag = max(s.lag for s in self.series)
         self._buffer: deque[_Buffered] = deque()
         self._grid: PixelGrid | None = None
@@ -141,10 +174,10 @@ class PeriodicCorrelator:
         return flat if self._mask_is_full else flat[self._mask]
 
     @staticmethod
-    def _r(earlier: _Buffered, later: _Buffered) -> float:
-        if earlier.unit is None or later.unit is None:
-            return float("nan")  # a uniform frame has no defined correlation
-        return float(np.dot(earlier.unit, later.unit))
+    def _r(first: np.ndarray | None, second: np.ndarray | None) -> float:
+        if first is None or second is None:
+            return float("nan")  # a (nearly) uniform frame has no defined correlation
+        return float(np.dot(first, second))
 
     def _interpolated(self, before: _Buffered, after: _Buffered, target: float) -> _Buffered:
         weight = (target - before.time) / (after.time - before.time)
@@ -164,7 +197,17 @@ class PeriodicCorrelator:
             )
         if self._ones is None or self._ones.size != values.size:
             self._ones = np.ones(values.size, dtype=np.float32)
-        return _Buffered(time, _normalise(values, self._ones), data if keep_raw else None)
+        scale = abs(_mean(values, self._ones))
+        fluctuation = None
+        if self._time_mean is not None:
+            if self._time_mean_values is None:
+                if self._time_mean.shape != data.shape:
+                    raise VibrobedError(f"the time-mean field {self._time_mean.shape} does not match the frames "
+                                        f"{data.shape}")
+                self._time_mean_values = self._valid_values(self._time_mean).astype(np.float32)
+            fluctuation = _normalise(values - self._time_mean_values, self._ones, scale, self.variance_floor)
+        return _Buffered(time, _normalise(values, self._ones, scale, self.variance_floor), fluctuation,
+                         data if keep_raw else None)
 
     def _partner(self, target: float, tolerance: float, now: float, lag: float) -> tuple[_Buffered | None, bool]:
         if self._first_time is None or target < self._first_time - tolerance:
@@ -202,12 +245,17 @@ class PeriodicCorrelator:
             self._min_interval = min(self._min_interval, interval)
         entry = self._entry(frame.time, frame.data, keep_raw=self.interpolate)
         tolerance = self._tolerance()
-        for lag_series in self.series:
+        for index, lag_series in enumerate(self.series):
             partner, interpolated = self._partner(frame.time - lag_series.lag, tolerance, frame.time, lag_series.lag)
             if partner is not None:
                 lag_series.times.append(partner.time)
-                lag_series.values.append(self._r(partner, entry))
+                lag_series.values.append(self._r(partner.unit, entry.unit))
                 lag_series.interpolated += int(interpolated)
+                if self.fluctuation_series:
+                    fluctuation = self.fluctuation_series[index]
+                    fluctuation.times.append(partner.time)
+                    fluctuation.values.append(self._r(partner.fluctuation, entry.fluctuation))
+                    fluctuation.interpolated += int(interpolated)
         if self._first_time is None:
             self._first_time = frame.time
         self._buffer.append(entry)
@@ -228,16 +276,21 @@ class PeriodicCorrelator:
             "spin_up": spin_up,
             "frames": self.frames_seen,
             "frame_interval": None if not np.isfinite(self._min_interval) else self._min_interval,
+            "variance_floor": self.variance_floor,
             "r": {s.label: s.summary(spin_up) for s in self.series},
+            **({"r_fluctuation": {s.label: s.summary(spin_up) for s in self.fluctuation_series}}
+               if self.fluctuation_series else {}),
         }
 
     def rows(self) -> list[dict[str, float]]:
-        """Time series as rows {t, r_2T, r_1T, ...} keyed by the earlier frame's time."""
+        """Time series as rows {t, r_2T, r_1T, ..., rf_2T, rf_1T, ...} keyed by the earlier
+        frame's time (rf_: the fluctuation r, when a time mean was given)."""
         table: dict[float, dict[str, float]] = {}
-        for s in self.series:
+        columns = [(f"r_{s.label}", s) for s in self.series] + [(f"rf_{s.label}", s) for s in self.fluctuation_series]
+        for label, s in columns:
             for t, r in zip(s.times, s.values):
-                table.setdefault(round(t, 12), {"t": t})[f"r_{s.label}"] = r
-        labels = [f"r_{s.label}" for s in self.series]
+                table.setdefault(round(t, 12), {"t": t})[label] = r
+        labels = [label for label, _ in columns]
         return [
             {"t": row["t"], **{label: row.get(label, float("nan")) for label in labels}}
             for _, row in sorted(table.items())

@@ -10,6 +10,7 @@ License: GPL-3.0-or-later
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -92,6 +93,14 @@ class PixelGrid:
             )
         )
 
+    def crop(self, rows: tuple[int, int], columns: tuple[int, int]) -> "PixelGrid":
+        """The grid of the pixels ``rows[0] <= row < rows[1]``, ``columns[0] <= column < columns[1]``."""
+        (r0, r1), (c0, c1) = rows, columns
+        if not (0 <= r0 < r1 <= self.ny and 0 <= c0 < c1 <= self.nx):
+            raise VibrobedError(f"empty window: rows {r0}..{r1}, columns {c0}..{c1} of a {self.ny} x {self.nx} grid")
+        p = self.pixel_size
+        return PixelGrid(self.x0 + c0 * p, self.x0 + c1 * p, self.y0 + r0 * p, self.y0 + r1 * p, p)
+
     def as_dict(self) -> dict[str, float | int]:
         return {
             "x0": self.x0,
@@ -121,6 +130,11 @@ class Frame:
                 f"{self.grid.shape}"
             )
 
+    def cropped(self, window: "Window") -> "Frame":
+        """The part of this frame inside ``window`` (a view, no copy)."""
+        (r0, r1), (c0, c1) = window.rows, window.columns
+        return Frame(self.data[r0:r1, c0:c1], self.time, window.grid, self.quantity, self.source)
+
     def gas_fraction(self) -> np.ndarray:
         """Gas fraction 1 - solids fraction (only meaningful for solids-fraction frames)."""
         return 1.0 - self.data
@@ -133,3 +147,130 @@ def check_same_grid(reference: PixelGrid, frame: Frame) -> None:
             f"inconsistent pixel spacing: frame at t={frame.time:g} s has grid "
             f"{frame.grid.as_dict()}, earlier frames {reference.as_dict()}"
         )
+
+
+# --------------------------------------------------------------------------- #
+# The bed window: the part of the frames below the bed surface
+# --------------------------------------------------------------------------- #
+
+#: A row belongs to the freeboard when its lateral mean is below this fraction of the bed value.
+SURFACE_LEVEL = 0.5
+
+
+@dataclass(frozen=True)
+class Window:
+    """A rectangle of whole pixels of a frame grid and how it was chosen."""
+
+    grid: PixelGrid  # the window's own grid
+    rows: tuple[int, int]  # rows [r0, r1) of the frame grid
+    columns: tuple[int, int]  # columns [c0, c1)
+    mode: str  # 'bed' (found from the frames), 'full' (the whole frame) or 'given' (--window)
+    how: str  # one line: how the bounds were found
+    surfaces: dict | None = None  # bed-surface heights of the analysed frames (min/mean/max/count)
+
+    @classmethod
+    def whole(cls, grid: PixelGrid, mode: str, how: str, surfaces: dict | None = None) -> "Window":
+        return cls(grid, (0, grid.ny), (0, grid.nx), mode, how, surfaces)
+
+    @property
+    def is_whole(self) -> bool:
+        return self.rows == (0, self.grid.ny) and self.columns == (0, self.grid.nx)
+
+    def as_dict(self) -> dict:
+        return {"mode": self.mode, "how": self.how, **self.grid.as_dict(),
+                "rows": list(self.rows), "columns": list(self.columns), "surface": self.surfaces}
+
+
+def solids_profile(frame: Frame, gas_is_bright: bool = True) -> np.ndarray:
+    """Laterally averaged 'solids-likeness' per row, zero in a clear freeboard.
+
+    Solids-fraction frames: the mean solids fraction of each row.  Camera frames
+    (grey levels): the distance of each row's mean grey level from the freeboard's
+    (the gas-side extreme of the profile: the brightest row when gas is bright),
+    so the same rule finds the surface; this assumes the picture shows a freeboard.
+    Rows without data are NaN.
+    """
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows (outside the mesh)
+        profile = np.nanmean(frame.data, axis=1).astype(np.float64)
+    if frame.quantity == GREY_LEVEL and np.isfinite(profile).any():
+        gas = np.nanmax(profile) if gas_is_bright else np.nanmin(profile)
+        profile = np.abs(profile - gas)
+    return profile
+
+
+def bed_surface_height(frame: Frame, gas_is_bright: bool = True) -> float:
+    """Height [m] of the bed surface of one frame.
+
+    The bed value b is the median of the row profile over the rows above half
+    its maximum (rows in the bed: a dense wall or distributor layer and bubble
+    rows hardly move it).  The surface is the lowest height above which the
+    profile stays below ``SURFACE_LEVEL`` x b up to the top of the frame, located
+    to a fraction of a pixel between the last bed row and the row above it.
+    "Stays below from there upward", not "the first drop": a row of big bubbles
+    inside the bed dips below the level but has bed above it again.  A frame
+    whose top row is still bed has its surface at the top of the frame.
+    """
+    grid = frame.grid
+    profile = solids_profile(frame, gas_is_bright)
+    finite = np.isfinite(profile)
+    if not finite.any() or np.nanmax(profile) <= 0:
+        return grid.y0  # no bed at all
+    peak = np.nanmax(profile)
+    bed = float(np.median(profile[finite & (profile >= 0.5 * peak)]))
+    level = SURFACE_LEVEL * bed
+    in_bed = np.flatnonzero(finite & (profile >= level))
+    top = int(in_bed[-1])  # the highest row at or above the level: everything above it is freeboard
+    if top == grid.ny - 1:
+        return grid.y1
+    below, above = profile[top], profile[top + 1]
+    fraction = 0.5 if not np.isfinite(above) or below == above else (below - level) / (below - above)
+    return float(grid.to_y(top) + min(max(fraction, 0.0), 1.0) * grid.pixel_size)
+
+
+@dataclass(frozen=True)
+class BedWindowSettings:
+    """Margins [m] of the automatic bed window (None: the default number of pixels)."""
+
+    distributor_margin: float | None = None  # above the bottom of the frame; default 2 pixels
+    surface_margin: float | None = None  # below the lowest bed surface; default 2 pixels
+    wall_margin: float = 0.0  # from each side wall
+    min_rows: int = 3  # a shallower window is refused
+
+    DEFAULT_MARGIN_PIXELS = 2
+
+
+def bed_window(grid: PixelGrid, surfaces: np.ndarray, settings: BedWindowSettings, how: str = "") -> Window:
+    """The bed window of frames on ``grid`` whose bed surfaces were ``surfaces`` [m].
+
+    x: the full width less ``wall_margin`` on each side; y: from ``distributor_margin``
+    above the bottom of the frame up to ``surface_margin`` below the LOWEST
+    surface, both rounded inwards to whole pixels.
+    """
+    surfaces = np.asarray(surfaces, dtype=float)
+    if surfaces.size == 0:
+        raise VibrobedError("missing frames: no frame to find the bed surface in")
+    p = grid.pixel_size
+    default = BedWindowSettings.DEFAULT_MARGIN_PIXELS * p
+    bottom = default if settings.distributor_margin is None else settings.distributor_margin
+    top_margin = default if settings.surface_margin is None else settings.surface_margin
+    if min(bottom, top_margin, settings.wall_margin) < 0:
+        raise VibrobedError("the bed-window margins must not be negative")
+    lowest = float(surfaces.min())
+    r0 = int(np.ceil(bottom / p - 1e-9))
+    r1 = min(grid.ny, int(np.floor((lowest - top_margin - grid.y0) / p + 1e-9)))
+    c0 = int(np.ceil(settings.wall_margin / p - 1e-9))
+    c1 = grid.nx - c0
+    stats = {"min": lowest, "mean": float(surfaces.mean()), "max": float(surfaces.max()), "count": int(surfaces.size)}
+    if r1 - r0 < settings.min_rows:
+        raise VibrobedError(
+            f"bed too shallow for a window: the lowest bed surface is at y={lowest:g} m, which leaves "
+            f"{max(r1 - r0, 0)} pixel rows between the distributor margin ({bottom:g} m) and the surface margin "
+            f"({top_margin:g} m); at least {settings.min_rows} are needed (smaller --pixel-size or margins, "
+            "or --window-mode full)"
+        )
+    if c1 - c0 < 1:
+        raise VibrobedError(f"empty window: a wall margin of {settings.wall_margin:g} m leaves no column")
+    text = (f"bed window: y from {bottom:g} m above the bottom to {top_margin:g} m below the lowest bed surface "
+            f"(y={lowest:.4g} m), wall margin {settings.wall_margin:g} m" + (f"; {how}" if how else ""))
+    return Window(grid.crop((r0, r1), (c0, c1)), (r0, r1), (c0, c1), "bed", text, stats)

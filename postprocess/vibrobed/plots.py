@@ -1,7 +1,8 @@
 """vibroBed: figures of the analyses (matplotlib, Agg canvas, no pyplot state).
 
-- snapshot strip with detected bubbles outlined (the paper's Fig. 2B);
-- r(t) for lags 2T and T;
+- snapshot strip with detected bubbles outlined and the analysis window drawn
+  (the paper's Fig. 2B);
+- r(t) for lags 2T and T, and the fluctuation r beside it;
 - r against a swept parameter (Fig. 3);
 - frictional pressure curves P_f(alpha) from ``frictionalCurves`` CSV files (Fig. 6G);
 - bubble-size histogram.
@@ -20,7 +21,7 @@ import numpy as np
 
 from .bubbles import Detections
 from .errors import VibrobedError
-from .frames import GREY_LEVEL, Frame
+from .frames import GREY_LEVEL, Frame, Window
 
 FRICTIONAL_COLUMNS = ("alpha", "Pc", "Pf", "PfPrime", "nuf", "muf")
 
@@ -41,11 +42,19 @@ def _save(figure, path: Path) -> Path:
     return path
 
 
-def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, title: str = "") -> Path:
-    """Frames side by side, bubbles outlined in red, times above (paper Fig. 2B)."""
+def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, title: str = "",
+                   window: Window | None = None) -> Path:
+    """Frames side by side, bubbles outlined in red, times above (paper Fig. 2B).
+
+    The frames are whole; the detections (their label images) are on ``window``'s
+    grid when given, and the window is drawn as a dashed blue rectangle.
+    """
+    from matplotlib.patches import Rectangle
+
     if not snapshots:
         raise VibrobedError("no frames to draw in the snapshot strip")
     grid = snapshots[0][0].grid
+    labels_grid = grid if window is None else window.grid
     aspect = (grid.y1 - grid.y0) / (grid.x1 - grid.x0)
     n = len(snapshots)
     figure = _figure(1.6 * n + 0.8, 1.6 * aspect + 0.9)
@@ -56,8 +65,12 @@ def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, ti
         ax.imshow(frame.data, origin="lower", extent=extent, cmap="gray" if is_grey else "Greys",
                   vmin=None if is_grey else 0.0, vmax=None if is_grey else 0.65)
         if found.labels is not None and found.labels.any():
-            ax.contour(grid.x_centres(), grid.y_centres(), (found.labels > 0).astype(float), levels=[0.5],
-                       colors="red", linewidths=0.8)
+            ax.contour(labels_grid.x_centres(), labels_grid.y_centres(), (found.labels > 0).astype(float),
+                       levels=[0.5], colors="red", linewidths=0.8)
+        if window is not None and not window.is_whole:
+            w = window.grid
+            ax.add_patch(Rectangle((w.x0, w.y0), w.x1 - w.x0, w.y1 - w.y0, fill=False, edgecolor="tab:blue",
+                                   linestyle="--", linewidth=1.0))
         ax.set_title(f"t = {frame.time:.3f} s\n{len(found)} bubbles", fontsize=7)
         ax.set_xticks([])
         ax.set_yticks([])
@@ -68,19 +81,27 @@ def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, ti
 
 
 def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: float = 0.0, title: str = "") -> Path:
-    """r(t) for every lag column (r_2T, r_1T, ...), spin-up shaded."""
+    """r(t) for every lag column (r_2T, r_1T, ...) and the fluctuation r (rf_2T, ...,
+    dashed in the same colour), spin-up shaded; undefined pairs leave gaps."""
     if not rows:
         raise VibrobedError("no correlation pairs to plot (is the run shorter than the lag?)")
     figure = _figure(6.0, 3.2)
     ax = figure.subplots()
     t = np.array([row["t"] for row in rows])
-    for label in [key for key in rows[0] if key.startswith("r_")]:
-        ax.plot(t, [row[label] for row in rows], lw=1, label=label.replace("r_", "r(") + ")")
+    colours: dict[str, str] = {}
+    for index, label in enumerate(key for key in rows[0] if key.startswith("r_")):
+        colours[label[2:]] = f"C{index}"
+        ax.plot(t, [row[label] for row in rows], lw=1, color=f"C{index}", label=f"r({label[2:]})")
+    for label in [key for key in rows[0] if key.startswith("rf_")]:
+        ax.plot(t, [row[label] for row in rows], lw=1, ls="--", color=colours.get(label[3:], "k"),
+                label=f"fluctuation r({label[3:]})")
     if spin_up > t.min():
         ax.axvspan(t.min(), spin_up, color="0.9", label="spin-up")
     ax.set_xlabel("t [s] (earlier frame)")
     ax.set_ylabel("Pearson r")
-    ax.set_ylim(-0.2, 1.05)
+    values = np.array([[v for k, v in row.items() if k != "t"] for row in rows], dtype=float)
+    lowest = float(np.nanmin(values)) if np.isfinite(values).any() else 0.0
+    ax.set_ylim(min(-0.2, lowest - 0.05), 1.05)
     ax.legend(fontsize=7)
     ax.set_title(title, fontsize=8)
     figure.tight_layout()

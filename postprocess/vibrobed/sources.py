@@ -2,8 +2,10 @@
 
 A source is an OpenFOAM case folder, a ``.series`` file, a folder or single
 file of VTK data, a folder of LIGGGHTS dumps, image files or a video.  The
-kind is guessed from the path unless given; the window defaults to the mesh
+kind is guessed from the path unless given; the frame grid defaults to the mesh
 (OpenFOAM) or the whole image (camera) and must be given for particle dumps.
+A source can be read more than once (each ``iter()`` reads the frames again):
+the analysis finds the bed surfaces and the time mean in a first pass.
 
 License: GPL-3.0-or-later
 """
@@ -11,7 +13,7 @@ License: GPL-3.0-or-later
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -50,10 +52,11 @@ class FrameSource:
     description: str
     grid: PixelGrid
     count: int | None  # number of frames, if known before reading
-    _frames: Iterator[Frame]
+    _open: Callable[[], Iterator[Frame]]  # a fresh pass over the frames on every call
+    window_given: bool = False  # the grid is a window the user chose (--window)
 
     def __iter__(self) -> Iterator[Frame]:
-        return self._frames
+        return self._open()
 
 
 def _guess_kind(path: Path) -> str:
@@ -109,8 +112,9 @@ def open_source(path: Path, options: SourceOptions) -> FrameSource:
         grid = PixelGrid(*window, pixel)
         is_gas = (options.field.startswith("voidfraction") if options.field_is_gas_fraction is None
                   else options.field_is_gas_fraction)
-        frames = readers.openfoam_frames(timed, options.field, grid, field_is_gas_fraction=is_gas)
-        return FrameSource(kind, f"OpenFOAM field {options.field} from {location}", grid, len(timed), frames)
+        return FrameSource(kind, f"OpenFOAM field {options.field} from {location}", grid, len(timed),
+                           lambda: readers.openfoam_frames(timed, options.field, grid, field_is_gas_fraction=is_gas),
+                           options.window is not None)
     if kind == "liggghts":
         if options.window is None or options.pixel_size is None:
             raise VibrobedError("particle dumps need --window X0 X1 Y0 Y1 and --pixel-size (the binning cells)")
@@ -119,8 +123,9 @@ def open_source(path: Path, options: SourceOptions) -> FrameSource:
         if not timed:
             raise VibrobedError(f"missing frames: no dumps of {path} in the chosen time range")
         grid = PixelGrid(*options.window, options.pixel_size)
-        frames = readers.liggghts_frames(timed, grid, options.slab_thickness, options.radius_field)
-        return FrameSource(kind, f"LIGGGHTS dumps in {path}", grid, len(timed), frames)
+        return FrameSource(kind, f"LIGGGHTS dumps in {path}", grid, len(timed),
+                           lambda: readers.liggghts_frames(timed, grid, options.slab_thickness, options.radius_field),
+                           True)
     if kind in ("images", "video"):
         if options.camera_pixel_size is None:
             raise VibrobedError("camera data need --camera-pixel-size (metres per camera pixel)")
@@ -142,7 +147,9 @@ def open_source(path: Path, options: SourceOptions) -> FrameSource:
         if kind == "images":
             if options.fps is None:
                 raise VibrobedError("images need --fps (frames per second of the camera)")
+            fps = options.fps
             return FrameSource(kind, f"{len(files)} images in {path}", grid, len(files),
-                               readers.image_frames(files, camera, grid, options.fps))
-        return FrameSource(kind, f"video {path}", grid, None, readers.video_frames(path, camera, grid, options.fps))
+                               lambda: readers.image_frames(files, camera, grid, fps), options.window is not None)
+        return FrameSource(kind, f"video {path}", grid, None, lambda: readers.video_frames(path, camera, grid, options.fps),
+                           options.window is not None)
     raise VibrobedError(f"unknown source kind '{kind}' (choose from {', '.join(KINDS)})")
