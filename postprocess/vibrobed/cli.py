@@ -418,9 +418,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(handler=cmd_report)
 
-    from . import design, mechanism  # sub-commands that define their own parser and handler
+    from . import design, mechanism, structuremap  # sub-commands that define their own parser and handler
     design.add_parser(sub)
     mechanism.add_parser(sub)
+    structuremap.add_parser(sub)
     return parser
 
 

@@ -90,6 +90,13 @@ class Design:
         }
 
 
+def table1_bubble_diameter(d_p: float, rho_p: float) -> tuple[float, str]:
+    """D_b [m] measured in Table 1 for the particle class nearest to (d_p, rho_p), and a line saying so."""
+    row_index, _ = theory.nearest_table1_row(d_p, rho_p)
+    d_b = theory.TABLE1_INPUTS_MM[row_index][0] / 1000.0
+    return d_b, f"Table 1 measured D_b of the nearest particle class ({theory.PAPER_TABLE1[row_index]['particles']})"
+
+
 def _check(inputs: DesignInputs) -> None:
     for name in ("d_p", "rho_p", "h0", "width", "rho_g", "mu_g", "u_umf", "g"):
         value = getattr(inputs, name)
@@ -111,14 +118,13 @@ def recommend(inputs: DesignInputs, structure_map: dict | None = None) -> Design
     # -- the bubble diameter: the model's empirical input -------------------------------
     row_index, distance = theory.nearest_table1_row(inputs.d_p, inputs.rho_p)
     row = theory.PAPER_TABLE1[row_index]
-    row_d_b_mm, row_h1c_mm = theory.TABLE1_INPUTS_MM[row_index]
+    row_h1c_mm = theory.TABLE1_INPUTS_MM[row_index][1]
     if inputs.d_b is not None:
         d_b = inputs.d_b
         q["D_b"] = Quantity(d_b, "m", "input", "--db")
     else:
-        d_b = row_d_b_mm / 1000.0
-        q["D_b"] = Quantity(d_b, "m", "experiment",
-                            f"Table 1 measured D_b of the nearest particle class ({row['particles']})")
+        d_b, source = table1_bubble_diameter(inputs.d_p, inputs.rho_p)
+        q["D_b"] = Quantity(d_b, "m", "experiment", source)
         if distance > FAR_FROM_TABLE1:
             notes.append(f"d_p = {inputs.d_p:g} m, rho_p = {inputs.rho_p:g} kg/m3 lie far from every particle "
                          f"class of Table 1 (nearest: {row['particles']}); D_b is extrapolated: measure it and "
