@@ -2,7 +2,9 @@
 
     vibrobed-case new params.toml -o <caseDir> [--set section.key=value ...]
     vibrobed-case check params.toml [--set ...]
-    vibrobed-case sweep sweep.toml [--dry-run] [--set ...]
+    vibrobed-case new params.toml -o <caseDir> --scheduler slurm   (also writes job.slurm)
+    vibrobed-case sweep sweep.toml [--dry-run] [--set ...] [--scheduler local|slurm]
+    vibrobed-case status <sweepDir or caseDir>   (pending/running/done/failed/cancelled)
     vibrobed-case umf params.toml [--velocities ...] [-o dir] [--jobs 1|2]
     vibrobed-case schema            (the parameter reference, Markdown)
     vibrobed-case example           (a commented example parameter file)
@@ -18,7 +20,7 @@ import json
 import sys
 from pathlib import Path
 
-from . import generator, sweep as sweepmod
+from . import generator, slurm as slurmmod, sweep as sweepmod
 from .params import ParamError, load
 from .schema import markdown_reference
 
@@ -69,6 +71,9 @@ def main(argv: list[str] | None = None) -> int:
     p_new.add_argument("--force", action="store_true",
                        help="write into a folder that is not a vibrobed-case case")
     p_new.add_argument("-q", "--quiet", action="store_true")
+    p_new.add_argument("--scheduler", choices=("local", "slurm"), default="local",
+                       help="slurm: also write job.slurm (sbatch it; it restarts from the last "
+                       "written time when requeued)")
 
     p_chk = sub.add_parser("check", help="validate a parameter file and print resolved values")
     p_chk.add_argument("params")
@@ -80,6 +85,13 @@ def main(argv: list[str] | None = None) -> int:
     p_sw.add_argument("--set", **setopt)
     p_sw.add_argument("--dry-run", action="store_true", help="generate the cases, run nothing")
     p_sw.add_argument("--list", action="store_true", help="list the cases and their state")
+    p_sw.add_argument("--scheduler", choices=("local", "slurm"), default="local",
+                      help="local: run here, one after another or side by side (default); "
+                      "slurm: submit a job array of the cases not finished nor queued and a "
+                      "dependent tabulation job")
+
+    p_st = sub.add_parser("status", help="where the cases of a sweep (or one case) stand")
+    p_st.add_argument("path", help="sweep output folder (or a case folder)")
 
     p_umf = sub.add_parser("umf", help="measure Umf in the solver (narrow column, velocity ladder)")
     p_umf.add_argument("params", help="parameter file (TOML)")
@@ -122,24 +134,43 @@ def main(argv: list[str] | None = None) -> int:
         elif args.cmd == "new":
             params = load(args.params, args.set)
             generator.write_case(params, args.output, force=args.force)
+            if args.scheduler == "slurm":
+                slurmmod.write_job(params, args.output)
             for w in params.warnings:
                 print(f"warning: {w}", file=sys.stderr)
             if not args.quiet:
                 print(f"case written: {args.output}")
                 print(_summary(params))
-                print(f"run it:  cd {args.output} && ./Allrun")
+                print(f"run it:  cd {args.output} && ./Allrun" if args.scheduler == "local"
+                      else f"submit it:  sbatch {Path(args.output) / slurmmod.JOB_FILE}")
         elif args.cmd == "umf":
             from . import umf as umfmod
             return umfmod.command(args)
+        elif args.cmd == "status":
+            rows = slurmmod.status_rows(args.path)
+            width = max(len(name) for name, _ in rows)
+            for name, st in rows:
+                print(f"{name:{width}s}  {str(st):48s} {st.job:12s} {st.progress}".rstrip())
+            counts = {s: sum(st.state == s for _, st in rows) for s in slurmmod.STATES}
+            print(", ".join(f"{n} {s}" for s, n in counts.items() if n))
         elif args.cmd == "sweep":
             sw = sweepmod.load_sweep(args.sweep, args.set)
-            if args.list:
+            if args.list and args.scheduler == "slurm":
+                states = slurmmod.sweep_states(sw)
+                for c in sw.cases:
+                    print(f"{c.name:40s} {states[c.name]}")
+            elif args.list:
                 for c in sw.cases:
                     state = "finished" if sweepmod.is_finished(c) else "to run"
                     print(f"{c.name:40s} {state}")
+            elif args.scheduler == "slurm":
+                slurmmod.submit_sweep(sw, args.set, dry_run=args.dry_run)
             else:
                 sweepmod.run_sweep(sw, dry_run=args.dry_run)
     except ParamError as err:
+        print(f"vibrobed-case: {err}", file=sys.stderr)
+        return 2
+    except slurmmod.SlurmError as err:
         print(f"vibrobed-case: {err}", file=sys.stderr)
         return 2
     except (FileExistsError, OSError) as err:

@@ -231,6 +231,41 @@ def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> Non
     except ValueError:
         cell_m = None
     dem.check(v, problems, cell_m)
+    if "slurm" in v:
+        _check_slurm(v["slurm"], v["run"]["ranks"], problems)
+
+
+_SLURM_TIME_RE = re.compile(r"^(\d+-)?\d{1,3}(:\d{2}){0,2}$|^\d+-\d{1,2}$")
+_SLURM_MEM_RE = re.compile(r"^\d+[KMGT]?$")
+
+
+def _check_slurm(s: dict[str, Any], ranks: int, problems: list[str]) -> None:
+    """The [slurm] section: SLURM's time and memory formats, nodes that the ranks can fill,
+    #SBATCH options that are options, single-line strings."""
+    for key in ("time", "table_time"):
+        value = s[key]
+        if isinstance(value, int) and value <= 0:
+            problems.append(f"slurm.{key}: a time limit in minutes must be > 0 (got {value})")
+        elif isinstance(value, str) and not _SLURM_TIME_RE.match(value.strip()):
+            problems.append(f"slurm.{key}: '{value}' is not a SLURM time limit (minutes, "
+                            "'HH:MM:SS', 'MM:SS' or 'D-HH:MM:SS')")
+    if s["nodes"] is not None and s["nodes"] > ranks:
+        problems.append(f"slurm.nodes: {s['nodes']} nodes for run.ranks = {ranks} tasks would "
+                        "leave a node without a rank")
+    if s["ntasks_per_node"] is not None and s["nodes"] is not None \
+            and s["ntasks_per_node"] * s["nodes"] < ranks:
+        problems.append(f"slurm.ntasks_per_node: {s['ntasks_per_node']} x slurm.nodes = "
+                        f"{s['nodes']} holds fewer than run.ranks = {ranks} tasks")
+    if s["mem_per_cpu"] is not None and not _SLURM_MEM_RE.match(s["mem_per_cpu"]):
+        problems.append(f"slurm.mem_per_cpu: '{s['mem_per_cpu']}' is not a SLURM memory size "
+                        "(e.g. 2000, 500M, 2G)")
+    for i, line in enumerate(s["extra"]):
+        if not isinstance(line, str) or not line.startswith("--") or "\n" in line:
+            problems.append(f"slurm.extra[{i}]: expected an #SBATCH option string like "
+                            f"'--qos=short' (got {line!r})")
+    for key in ("partition", "account", "environment"):
+        if s[key] is not None and ("\n" in s[key] or not s[key].strip()):
+            problems.append(f"slurm.{key}: must be one non-empty line (got {s[key]!r})")
 
 
 def _warnings(v: dict[str, dict[str, Any]]) -> list[str]:

@@ -213,6 +213,27 @@ SCHEMA: dict[str, Section] = {
         "dumps_per_period": Key((int,), 8, "LIGGGHTS particle VTK dumps per period (0 = none)",
                                 "-", min=0),
     }),
+    "slurm": Section(optional=True, absent="left out, a SLURM job takes these defaults; the "
+                     "local runner ignores it", free=("extra",),
+                     doc="batch-job settings of `--scheduler slurm` (job.slurm, sweep job "
+                         "arrays); the job runs run.ranks MPI tasks", keys={
+        "time": Key((str, int), "24:00:00", "time limit of one case's job (#SBATCH --time): "
+                    "minutes, 'HH:MM:SS' or 'D-HH:MM:SS'"),
+        "partition": Key((str,), None, "partition (#SBATCH --partition; default: the "
+                         "cluster's default partition)"),
+        "account": Key((str,), None, "account charged (#SBATCH --account)"),
+        "nodes": Key((int,), None, "nodes of one case (#SBATCH --nodes; default: as SLURM "
+                     "places run.ranks tasks)", "-", min=1),
+        "ntasks_per_node": Key((int,), None, "tasks per node (#SBATCH --ntasks-per-node)",
+                               "-", min=1),
+        "mem_per_cpu": Key((str,), None, "memory per task, e.g. '2G' (#SBATCH --mem-per-cpu)"),
+        "extra": Key((list,), [], "further #SBATCH options, e.g. [\"--qos=short\", "
+                     "\"--mail-type=END\"]"),
+        "environment": Key((str,), None, "shell line that sets up OpenFOAM and vibroBed in the "
+                           "job (default: source the etc/bashrc of the vibroBed that wrote the "
+                           "job), e.g. 'module load openfoam/v1912 && . ~/vibroBed/etc/bashrc'"),
+        "table_time": Key((str, int), "00:30:00", "time limit of a sweep's tabulation job"),
+    }),
 }
 
 

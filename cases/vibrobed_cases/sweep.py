@@ -12,6 +12,7 @@ License: GPL-3.0-or-later
 from __future__ import annotations
 
 import csv
+import dataclasses
 import hashlib
 import itertools
 import json
@@ -113,13 +114,19 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None) -> Sweep:
         except ParamError as err:
             problems.extend(f"[{name}] {p}" for p in err.problems)
             continue
-        files = generator.case_files(params)
-        digest = hashlib.sha256("".join(f"{k}\n{t}" for k, t in sorted(files.items())).encode()
-                                ).hexdigest()[:16]
+        digest = case_digest(params)
         sweep.cases.append(SweepCase(name, sweep.output / name, point, params, digest))
     if problems:
         raise ParamError(problems, str(path))
     return sweep
+
+
+def case_digest(params: Params) -> str:
+    """Hash of the case's files; the batch-job settings ([slurm]) do not change a case."""
+    files = generator.case_files(dataclasses.replace(
+        params, values={k: v for k, v in params.values.items() if k != "slurm"}))
+    return hashlib.sha256("".join(f"{k}\n{t}" for k, t in sorted(files.items())).encode()
+                          ).hexdigest()[:16]
 
 
 def _tomlvalue(v: Any) -> str:
