@@ -206,6 +206,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         raise VibrobedError("missing frames: no frame was read")
 
     output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
     summary: dict = {
         "name": name,
         "source": source.description,

@@ -224,7 +224,11 @@ def _print_summary(summary: dict) -> None:
     for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r")):
         for label, stat in correlation.get(key, {}).items():
             undefined = stat.get("undefined_after_spin_up", 0)
-            print(f"  {text}({label}) = {_fmt(stat)}" + (f", {undefined} pairs undefined" if undefined else ""))
+            if stat.get("mean") is None and undefined:
+                print(f"  {text}({label}) undefined: all {undefined} pairs after the spin-up have a (nearly) "
+                      "uniform window (below the variance floor)")
+            else:
+                print(f"  {text}({label}) = {_fmt(stat)}" + (f", {undefined} pairs undefined" if undefined else ""))
     b = summary.get("bubbles")
     if b:
         print(f"  D_b = {_fmt(b['D_b'], 1000, ' mm')}, u_b = {_fmt(b['u_b'], 1, ' m/s')}")

@@ -64,6 +64,9 @@ def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, ti
         is_grey = frame.quantity == GREY_LEVEL
         ax.imshow(frame.data, origin="lower", extent=extent, cmap="gray" if is_grey else "Greys",
                   vmin=None if is_grey else 0.0, vmax=None if is_grey else 0.65)
+        if found.labels is not None and found.labels.shape != labels_grid.shape:
+            raise VibrobedError(f"bubble labels of shape {found.labels.shape} do not match the window "
+                                f"{labels_grid.shape} (pass the window the bubbles were detected in)")
         if found.labels is not None and found.labels.any():
             ax.contour(labels_grid.x_centres(), labels_grid.y_centres(), (found.labels > 0).astype(float),
                        levels=[0.5], colors="red", linewidths=0.8)

@@ -5,6 +5,10 @@ freeboard above; bubbles are discs of zero solids fraction.  In the lattice,
 one row of bubbles forms per period T at ``y_start`` and rises at ``rise_speed``;
 every other row is shifted by lambda_H / 2, so the picture repeats every 2T.
 
+``HeavingBed``: a bed that fills only part of the domain, whose surface heaves
+sinusoidally at the vibration frequency and which starts collapsed (a start-up
+transient over the first periods); ``heaving_frames`` draws any bubbles in it.
+
 License: GPL-3.0-or-later
 """
 
@@ -47,9 +51,12 @@ class Lattice:
 
 
 def bed_frame(grid: PixelGrid, centres: np.ndarray, diameter: float | np.ndarray, time: float,
-              bed_height: float = 0.25, bed_alpha: float = 0.6) -> Frame:
+              bed_height: float = 0.25, bed_alpha: float = 0.6, background: np.ndarray | None = None) -> Frame:
+    """Bubbles (discs of zero solids fraction) in a bed of ``bed_alpha`` (or ``background``,
+    an array on the grid) below ``bed_height``, empty above."""
     x, y = grid.pixel_centres()
-    data = np.where(y < bed_height, bed_alpha, 0.0).astype(np.float32)
+    bed = bed_alpha if background is None else background
+    data = np.where(y < bed_height, bed, 0.0).astype(np.float32)
     radii = np.broadcast_to(np.asarray(diameter, dtype=float) / 2, (len(centres),))
     for (cx, cy), r in zip(centres, radii):
         # Only the bounding box of the disc is touched: cheap for many bubbles.
@@ -76,3 +83,56 @@ def random_bubble_frames(grid: PixelGrid, count: int, bubbles: int, dt: float, s
         xs = rng.uniform(grid.x0 + diameter, grid.x1 - diameter, bubbles)
         ys = rng.uniform(grid.y0 + diameter, bed_height - diameter, bubbles)
         yield bed_frame(grid, np.column_stack([xs, ys]), diameter, k * dt, bed_height)
+
+
+@dataclass(frozen=True)
+class HeavingBed:
+    """Surface height h(t) = height + amplitude sin(2 pi t / period) - collapse (1 - t / (transient T)), the
+    last term only during the first ``transient_periods`` (the bed expands from a collapsed start)."""
+
+    period: float = 0.2
+    height: float = 0.12  # [m] mean surface height after the transient
+    amplitude: float = 0.01  # [m] heave of the surface
+    collapse: float = 0.03  # [m] how much lower the surface starts
+    transient_periods: float = 2.0
+
+    def surface(self, time: float) -> float:
+        transient = self.collapse * max(0.0, 1.0 - time / (self.transient_periods * self.period))
+        return self.height + self.amplitude * np.sin(2 * np.pi * time / self.period) - transient
+
+    @property
+    def lowest_after_transient(self) -> float:
+        return self.height - self.amplitude
+
+
+def heaving_frames(grid: PixelGrid, bed: HeavingBed, times, centres_at=None, diameter: float = 0.02,
+                   noise: float = 0.0, background: np.ndarray | None = None, seed: int = 7):
+    """Frames of ``bed`` at ``times``; ``centres_at(t, k)`` gives the bubble centres of frame k
+    (none: a bubble-free bed).  ``noise``: sd of independent per-pixel noise in the bed."""
+    rng = np.random.default_rng(seed)
+    for k, t in enumerate(times):
+        centres = np.empty((0, 2)) if centres_at is None else centres_at(t, k)
+        frame = bed_frame(grid, centres, diameter, t, bed.surface(t), background=background)
+        if noise:
+            inside = frame.data > 0
+            frame.data[inside] += rng.normal(0.0, noise, int(inside.sum())).astype(np.float32)
+        yield frame
+
+
+def random_centres(grid: PixelGrid, bed: HeavingBed, bubbles: int, diameter: float = 0.02, seed: int = 1):
+    """``centres_at`` of independent random bubbles in every frame (chaotic bubbling); the
+    same frame index always gets the same bubbles (a source is read twice)."""
+    def centres_at(time: float, index: int) -> np.ndarray:
+        rng = np.random.default_rng([seed, index])
+        top = bed.surface(time) - diameter
+        xs = rng.uniform(grid.x0 + diameter / 2, grid.x1 - diameter / 2, bubbles)
+        ys = rng.uniform(diameter, top, bubbles)
+        return np.column_stack([xs, ys])
+    return centres_at
+
+
+def lattice_centres(grid: PixelGrid, lattice: Lattice):
+    """``centres_at`` of the triangular lattice (rows above the surface vanish in the freeboard)."""
+    def centres_at(time: float, _index: int) -> np.ndarray:
+        return lattice.centres(time, grid.x1 - grid.x0) + [grid.x0, 0.0]
+    return centres_at

@@ -107,3 +107,22 @@ def test_tracker_refuses_downward_moves_and_size_jumps():
     for k in range(6):
         stats.push(bed_frame(GRID, np.array([[0.1, 0.05 + 0.003 * k]]), 0.006 * 1.6**k, 0.01 * k))
     assert stats.summary()["tracks"] == 0
+
+
+def test_bubbles_cut_by_the_bed_window_top_are_dropped_and_the_surface_comes_from_outside():
+    from vibrobed.frames import BedWindowSettings, bed_surface_height, bed_window
+
+    centres = np.array([[0.05, 0.11], [0.15, 0.06], [0.10, 0.118]])  # cut by the window top, inside, erupting
+    full = bed_frame(GRID, centres, 0.02, 0.0, bed_height=0.12)
+    surface = bed_surface_height(full)
+    window = bed_window(GRID, np.array([surface]), BedWindowSettings())
+    assert 0.117 - 1e-9 <= window.grid.y1 <= 0.118 + 1e-9  # 2 pixels below the 0.12 m surface, whole pixels
+    framed = full.cropped(window)
+    found = detect_bubbles(framed, DetectionSettings())
+    assert len(found) == 1 and found.x[0] == pytest.approx(0.15, abs=1e-3)
+    # The window has no freeboard: the regions touching its top are cut bubbles, not a surface.
+    statistics = BubbleStatistics(DetectionSettings(), TrackingSettings(), GRID.pixel_size)
+    statistics.push(framed, surface_height=surface)
+    summary = statistics.summary()
+    assert summary["free_surface_height"]["mean"] == pytest.approx(0.12, abs=1e-3)
+    assert summary["D_b"]["count"] == 1

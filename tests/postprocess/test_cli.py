@@ -11,10 +11,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import pyvista as pv
 
-from synthetic import Lattice, bed_frame
-from vtk_cases import slab_mesh, write_frame_motion, write_vtkwrite_series
+from synthetic import HeavingBed, Lattice, bed_frame, heaving_frames, random_centres
+from vtk_cases import write_frames_case, write_vtkwrite_series
 from vibrobed.cli import main
 from vibrobed.frames import PixelGrid
 
@@ -24,23 +23,10 @@ LATTICE = Lattice()
 
 def _write_lattice_case(case: Path, periods: float = 8, per_period: int = 10, frequency: float | None = 5.0) -> Path:
     """A case folder with vtkWrite-like output of the synthetic triangular lattice."""
-    mesh = slab_mesh(0.2, 0.35, CELL)
     grid = PixelGrid(0.0, 0.2, 0.0, 0.35, CELL)  # pixel centres = cell centres
-    out = case / "postProcessing" / "frames"
-    out.mkdir(parents=True)
-    entries = []
-    for k in range(int(periods * per_period) + 1):
-        t = k * LATTICE.period / per_period
-        frame = bed_frame(grid, LATTICE.centres(t, 0.2), LATTICE.diameter, t)
-        block = mesh.copy()
-        block.cell_data["alpha.particles"] = frame.data.ravel()  # x runs fastest in both
-        name = f"{case.name}_{k}.vtm"
-        pv.MultiBlock({"internal": block}).save(out / name)
-        entries.append({"name": name, "time": round(t, 10)})
-    (out / f"{case.name}.vtm.series").write_text(json.dumps({"file-series-version": "1.0", "files": entries}))
-    if frequency:
-        write_frame_motion(case, frequency)
-    return case
+    times = [k * LATTICE.period / per_period for k in range(int(periods * per_period) + 1)]
+    frames = (bed_frame(grid, LATTICE.centres(t, 0.2), LATTICE.diameter, t) for t in times)
+    return write_frames_case(case, frames, frequency)
 
 
 @pytest.fixture(scope="module")
@@ -109,6 +95,57 @@ def test_correlate_bubbles_plot_and_report(lattice_case, tmp_path, capsys):
     assert "| f5 |" in report and "| b |" in report and "snapshots.png" in report
     assert main(["report", str(tmp_path / "f5"), "--output", str(tmp_path / "r.md")]) == 1
     assert "exists" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def heaving_case(tmp_path_factory):
+    """Chaotic bubbles in a 0.12 m bed (heaving +-10 mm at 5 Hz, starting 30 mm lower) in a 0.30 m
+    domain, as VTK frames of a case folder."""
+    grid = PixelGrid(0.0, 0.2, 0.0, 0.30, CELL)
+    bed = HeavingBed()
+    times = [k * bed.period / 10 for k in range(81)]
+    case = tmp_path_factory.mktemp("cases") / "heaving"
+    return write_frames_case(case, heaving_frames(grid, bed, times, random_centres(grid, bed, 8)), 5.0)
+
+
+def test_analyse_defaults_to_the_bed_window(heaving_case, tmp_path, capsys):
+    common = ["--pixel-size", str(CELL), "--spin-up", "0.6", "--quiet", "--sensitivity"]
+    assert main(["analyse", str(heaving_case), "-o", str(tmp_path / "bed"), *common]) == 0
+    out = capsys.readouterr().out
+    assert "window (bed) x 0..0.2 m, y 0.005.." in out and "bed surface y = " in out
+    assert "fluctuation r(2T) = " in out
+    bed = json.loads((tmp_path / "bed" / "summary.json").read_text())
+    window = bed["window"]
+    assert window["mode"] == "bed" and window["y0"] == pytest.approx(2 * CELL)
+    assert HeavingBed().lowest_after_transient - 3 * CELL - 1e-9 <= window["y1"] <= HeavingBed(
+    ).lowest_after_transient - 2 * CELL + 1e-9
+    assert window["surface"]["mean"] == pytest.approx(0.12, abs=CELL)
+    r_bed = bed["correlation"]["r"]["2T"]["mean"]
+    assert abs(r_bed) < 0.1 and abs(bed["correlation"]["r_fluctuation"]["2T"]["mean"]) < 0.1
+    for name in ("snapshots.png", "bed_surface.csv", "correlation.png"):
+        assert (tmp_path / "bed" / name).stat().st_size > 0, name
+    assert json.loads((tmp_path / "bed" / "correlation.json").read_text())["window"]["mode"] == "bed"
+    assert main(["analyse", str(heaving_case), "-o", str(tmp_path / "full"), "--window-mode", "full", *common]) == 0
+    full = json.loads((tmp_path / "full" / "summary.json").read_text())
+    assert full["window"]["mode"] == "full" and full["correlation"]["r"]["2T"]["mean"] > 0.6
+    print(f"CLI heaving case r(2T): bed window {r_bed:.3f}, whole domain {full['correlation']['r']['2T']['mean']:.3f}")
+    # --window overrides; with --window-mode bed the bed window is searched inside it.
+    assert main(["correlate", str(heaving_case), "-o", str(tmp_path / "given"), "--window", "0.05", "0.15", "0.02",
+                 "0.1", *common[:-1]]) == 0
+    given = json.loads((tmp_path / "given" / "summary.json").read_text())["window"]
+    assert given["mode"] == "given" and [given[k] for k in ("x0", "x1", "y0", "y1")] == pytest.approx(
+        [0.05, 0.15, 0.02, 0.1])
+    assert main(["bubbles", str(heaving_case), "-o", str(tmp_path / "margins"), "--surface-margin", "0.01",
+                 "--distributor-margin", "0.02", "--wall-margin", "0.005", "--frequency", "5", *common]) == 0
+    margins = json.loads((tmp_path / "margins" / "summary.json").read_text())
+    assert [margins["window"][k] for k in ("x0", "x1", "y0")] == pytest.approx([0.005, 0.195, 0.02])
+    assert margins["window"]["y1"] <= HeavingBed().lowest_after_transient - 0.01 + 1e-9
+    assert margins["bubbles"]["free_surface_height"]["mean"] == pytest.approx(0.12, abs=CELL)
+    # A bed too shallow for the margins: one line, exit code 1.
+    assert main(["analyse", str(heaving_case), "-o", str(tmp_path / "shallow"), "--surface-margin", "0.1",
+                 *common]) == 1
+    err = capsys.readouterr().err
+    assert "bed too shallow for a window" in err and len(err.strip().splitlines()) == 1
 
 
 def test_theory_command_prints_table_and_json(capsys):

@@ -1,4 +1,4 @@
-"""vibroBed tests: SPEC §5 correlation coefficient on synthetic frames.
+"""vibroBed tests: the correlation coefficient (and its fluctuation form) on synthetic frames.
 
 License: GPL-3.0-or-later
 """
@@ -6,7 +6,7 @@ License: GPL-3.0-or-later
 import numpy as np
 import pytest
 
-from synthetic import Lattice, lattice_frames, random_bubble_frames
+from synthetic import Lattice, bed_frame, lattice_frames, random_bubble_frames
 from vibrobed.correlation import PeriodicCorrelator, pearson_r
 from vibrobed.errors import FrameTimeError, VibrobedError
 from vibrobed.frames import Frame, PixelGrid
@@ -99,3 +99,48 @@ def test_uniform_frame_gives_undefined_not_fake_r():
         correlator.push(Frame(np.full(GRID.shape, 0.6, np.float32), t, GRID))
     summary = correlator.summary()["r"]["1T"]
     assert summary["pairs_total"] == 2 and summary["pairs_undefined"] == 2 and summary["mean"] is None
+
+
+def test_variance_floor_makes_near_uniform_frames_undefined():
+    rng = np.random.default_rng(11)
+
+    def run(noise: float, floor: float = 0.01) -> dict:
+        correlator = PeriodicCorrelator(0.1, (1.0,), variance_floor=floor)
+        for k in range(12):
+            data = 0.6 + rng.normal(0.0, noise, GRID.shape)
+            correlator.push(Frame(data.astype(np.float32), 0.05 * k, GRID))
+        return correlator.summary()["r"]["1T"]
+
+    quiet = run(0.003)  # 0.5 % of the mean: below the 1 % floor
+    assert quiet["pairs_undefined"] == quiet["pairs_total"] == 10 and quiet["mean"] is None
+    loud = run(0.03)  # 5 %: defined, and independent noise does not repeat
+    assert loud["pairs_undefined"] == 0 and abs(loud["mean"]) < 0.02
+    assert run(0.003, floor=0.0)["pairs_undefined"] == 0  # the floor is a setting
+    with pytest.raises(VibrobedError, match="variance floor"):
+        PeriodicCorrelator(0.1, variance_floor=-1)
+
+
+def test_fluctuation_r_is_not_inflated_by_a_static_structure():
+    # A fixed density gradient (0.45 at the bottom to 0.62 at the top, denser walls) with a few
+    # independent random bubbles: r reads the gradient, the fluctuation r only the bubbles.
+    grid = PixelGrid(0.0, 0.2, 0.0, 0.1, 1e-3)
+    x, y = grid.pixel_centres()
+    background = 0.45 + 1.7 * y + np.where((x < 0.01) | (x > 0.19), 0.05, 0.0)
+    frames = [bed_frame(grid, centres, 0.006, 0.02 * k, bed_height=1.0, background=background)
+              for k, centres in enumerate(np.random.default_rng(4).uniform((0, 0), (0.2, 0.1), (40, 3, 2)))]
+    mean = np.mean([f.data for f in frames], axis=0)
+    correlator = PeriodicCorrelator(0.2, (2.0, 1.0), time_mean=mean)
+    for frame in frames:
+        correlator.push(frame)
+    summary = correlator.summary()
+    assert summary["r"]["2T"]["mean"] > 0.4  # the static structure
+    assert abs(summary["r_fluctuation"]["2T"]["mean"]) < 0.05 and abs(summary["r_fluctuation"]["1T"]["mean"]) < 0.05
+    rows = correlator.rows()
+    assert list(rows[0]) == ["t", "r_2T", "r_1T", "rf_2T", "rf_1T"] and len(rows) == 40 - 10
+    # Exact repetition every 2T stays r = 1 for both.
+    repeating = PeriodicCorrelator(0.2, (2.0,), time_mean=np.mean([f.data for f in frames[:20]], axis=0))
+    for k in range(40):
+        repeating.push(Frame(frames[k % 20].data, 0.02 * k, grid))
+    assert repeating.summary()["r_fluctuation"]["2T"]["min"] > 0.999
+    with pytest.raises(VibrobedError, match="time-mean field"):
+        PeriodicCorrelator(0.2, time_mean=np.zeros((3, 3))).push(frames[0])

@@ -35,6 +35,28 @@ def test_snapshot_strip_outlines_bubbles(tmp_path):
         plots.snapshot_strip([], tmp_path / "empty.png")
 
 
+def test_snapshot_strip_draws_the_window_and_places_its_bubbles(tmp_path):
+    import cv2
+
+    from vibrobed.frames import BedWindowSettings, bed_window
+
+    grid = PixelGrid(0, 0.2, 0, 0.35, 2e-3)
+    frames = list(lattice_frames(Lattice(), grid, 2, 2))[-2:]
+    window = bed_window(grid, np.array([0.25]), BedWindowSettings(distributor_margin=0.02, surface_margin=0.05))
+    snapshots = [(f, detect_bubbles(f.cropped(window), DetectionSettings(), keep_labels=True)) for f in frames]
+    path = plots.snapshot_strip(snapshots, tmp_path / "strip.png", "window", window)
+    image = cv2.imread(str(path)).astype(int)
+    blue = (image[:, :, 0] > 150) & (image[:, :, 2] < 100) & (image[:, :, 0] - image[:, :, 1] > 40)
+    red = (image[:, :, 2] > 200) & (image[:, :, 1] < 80) & (image[:, :, 0] < 80)
+    assert blue.sum() > 100 and red.sum() > 100
+    # The outlines lie inside the window rectangle (labels on the window's grid, not the frame's).
+    rows_blue, rows_red = np.flatnonzero(blue.any(axis=1)), np.flatnonzero(red.any(axis=1))
+    assert rows_blue.min() <= rows_red.min() and rows_red.max() <= rows_blue.max()
+    whole = [(frames[0], detect_bubbles(frames[0], DetectionSettings(), keep_labels=True))]
+    without = plots.snapshot_strip(whole, tmp_path / "plain.png", "", None)
+    assert without.stat().st_size > 0
+
+
 def test_frictional_csv_reader(tmp_path):
     path = tmp_path / "c.csv"
     path.write_text("# model: GuoBoyce\n# gammaDot: 1\n# alphaMax: 0.63\nalpha,Pc,Pf,PfPrime,nuf,muf\n"

@@ -3,6 +3,8 @@
 - ``write_vtkwrite_series``: postProcessing/<name>/<case>_<index>.vtm with an
   'internal' unstructured grid (one cell thick, cell data) and a 'boundary'
   block, plus <case>.vtm.series, as the vtkWrite function object writes them.
+- ``write_frames_case``: a case folder whose vtkWrite-like output holds given
+  frames (one mesh cell per pixel), to run ``vibrobed`` on known data;
 - ``write_liggghts_dump``: a legacy VTK polydata file of particle centres with
   a 'radius' point field, as LIGGGHTS ``dump custom/vtk`` writes it.
 
@@ -69,6 +71,30 @@ def write_vtkwrite_series(case: Path, times, field: str = "alpha.particles", nam
     series = out / f"{case.name}.vtm.series"
     series.write_text(json.dumps({"file-series-version": "1.0", "files": entries}))
     return series
+
+
+def write_frames_case(case: Path, frames, frequency: float | None = None, field: str = "alpha.particles") -> Path:
+    """postProcessing/frames/<case>_<k>.vtm (+ .series) of ``frames`` on a mesh whose cell
+    centres are the frames' pixel centres; constant/frameMotionProperties if ``frequency``."""
+    import pyvista as pv
+
+    out = case / "postProcessing" / "frames"
+    out.mkdir(parents=True)
+    entries, mesh = [], None
+    for k, frame in enumerate(frames):
+        if mesh is None:
+            g = frame.grid
+            mesh = pv.ImageData(dimensions=(g.nx + 1, g.ny + 1, 2), spacing=(g.pixel_size, g.pixel_size, 0.01),
+                                origin=(g.x0, g.y0, 0.0)).cast_to_unstructured_grid()
+        block = mesh.copy()
+        block.cell_data[field] = frame.data.ravel()  # x runs fastest in both
+        name = f"{case.name}_{k}.vtm"
+        pv.MultiBlock({"internal": block}).save(out / name)
+        entries.append({"name": name, "time": round(frame.time, 10)})
+    (out / f"{case.name}.vtm.series").write_text(json.dumps({"file-series-version": "1.0", "files": entries}))
+    if frequency:
+        write_frame_motion(case, frequency)
+    return case
 
 
 def write_frame_motion(case: Path, frequency: float) -> None:

@@ -1,0 +1,161 @@
+"""vibroBed tests: the analysis of a run in the bed window, on beds with a freeboard, a heaving
+surface and a start-up transient (synthetic frames with known structure).
+
+The bed (mean surface 0.12 m, heaving +-0.01 m at f, starting 0.03 m lower and expanding over
+the first two periods) fills 40 % of a 0.30 m high domain.  The whole-domain numbers are
+asserted too: they show that these beds hold the confounder the bed window removes.
+
+License: GPL-3.0-or-later
+"""
+
+import csv
+
+import numpy as np
+import pytest
+
+from synthetic import HeavingBed, Lattice, heaving_frames, lattice_centres, random_centres
+from vibrobed.analysis import AnalysisSettings, run_analysis
+from vibrobed.errors import VibrobedError
+from vibrobed.frames import BedWindowSettings, PixelGrid
+from vibrobed.sources import FrameSource
+
+GRID = PixelGrid(0.0, 0.2, 0.0, 0.30, 2e-3)
+BED = HeavingBed()
+PER_PERIOD = 10
+TIMES = [k * BED.period / PER_PERIOD for k in range(12 * PER_PERIOD + 1)]
+SPIN_UP = 3 * BED.period  # after the transient
+
+
+def _source(centres_at=None, noise: float = 0.0, grid: PixelGrid = GRID, bed: HeavingBed = BED,
+            window_given: bool = False) -> FrameSource:
+    return FrameSource("synthetic", "synthetic heaving bed", grid, len(TIMES),
+                       lambda: heaving_frames(grid, bed, TIMES, centres_at, noise=noise), window_given)
+
+
+def _analyse(source: FrameSource, tmp_path, mode: str = "auto", bubbles: bool = False, **extra) -> dict:
+    settings = AnalysisSettings(frequency=1 / BED.period, spin_up=SPIN_UP, progress=False, window_mode=mode,
+                                bubbles=bubbles, **extra)
+    return run_analysis(source, settings, tmp_path / mode, "synthetic")
+
+
+def _r(summary: dict, key: str = "r", lag: str = "2T") -> float | None:
+    return summary["correlation"][key][lag]["mean"]
+
+
+def test_chaotic_bubbles_are_unstructured_in_the_bed_window(tmp_path):
+    source = _source(random_centres(GRID, BED, bubbles=8))
+    bed = _analyse(source, tmp_path, "bed")
+    full = _analyse(source, tmp_path, "full")
+    print(f"random bubbles r(2T): bed window {_r(bed):.3f}, whole domain {_r(full):.3f}; "
+          f"fluctuation r(2T) bed {_r(bed, 'r_fluctuation'):.3f}")
+    assert bed["window"]["mode"] == "bed"
+    assert abs(_r(bed)) < 0.1 and abs(_r(bed, "r", "1T")) < 0.1
+    assert abs(_r(bed, "r_fluctuation")) < 0.1
+    assert bed["correlation"]["r"]["2T"]["count"] > 50
+    # The confounder: the bed/freeboard contrast of the heaving surface, same phase every T.
+    assert full["window"]["mode"] == "full" and _r(full) > 0.6
+
+
+def test_triangular_lattice_repeats_every_two_periods_in_the_bed_window(tmp_path):
+    source = _source(lattice_centres(GRID, Lattice(bed_height=GRID.y1)))
+    bed = _analyse(source, tmp_path, "bed")
+    full = _analyse(source, tmp_path, "full")
+    print(f"lattice r(2T), r(T): bed window {_r(bed):.3f}, {_r(bed, 'r', '1T'):.3f}; "
+          f"whole domain {_r(full):.3f}, {_r(full, 'r', '1T'):.3f}")
+    assert _r(bed) - _r(bed, "r", "1T") > 0.9
+    assert _r(bed, "r_fluctuation") - _r(bed, "r_fluctuation", "1T") > 0.9
+    # In the whole domain the freeboard makes even the half-shifted rows look alike.
+    assert _r(full, "r", "1T") > 0.6 and _r(full) - _r(full, "r", "1T") < 0.3
+
+
+def test_a_bed_that_only_heaves_never_reads_as_structured(tmp_path):
+    uniform = _analyse(_source(), tmp_path, "bed")
+    for key in ("r", "r_fluctuation"):
+        for lag in ("2T", "1T"):
+            stat = uniform["correlation"][key][lag]
+            assert stat["mean"] is None and stat["count"] == 0
+            assert stat["undefined_after_spin_up"] == stat["pairs_total"] - sum(
+                1 for t in TIMES if t < SPIN_UP and t + float(lag[:-1]) * BED.period <= TIMES[-1] + 1e-9)
+    # Noise below the variance floor (0.3 % of the bed's 0.6): still undefined, not noise r.
+    quiet = _analyse(_source(noise=0.002), tmp_path / "quiet", "bed")
+    assert quiet["correlation"]["r"]["2T"]["mean"] is None
+    # Noise above it: defined, and near zero (nothing repeats).
+    noisy = _analyse(_source(noise=0.03), tmp_path / "noisy", "bed")
+    assert abs(_r(noisy)) < 0.1 and abs(_r(noisy, "r_fluctuation")) < 0.1
+    # The whole domain reads a perfect repetition (the surface heaves at f): the confounder.
+    full = _analyse(_source(), tmp_path, "full")
+    print(f"heave only: whole domain r(2T) {_r(full):.3f}, fluctuation r(2T) {_r(full, 'r_fluctuation'):.3f}")
+    assert _r(full) > 0.99
+
+
+def test_window_lies_between_the_distributor_margin_and_the_lowest_surface_after_spin_up(tmp_path):
+    summary = _analyse(_source(random_centres(GRID, BED, bubbles=8)), tmp_path, bubbles=True, snapshots=3)
+    window = summary["window"]
+    pixel = GRID.pixel_size
+    lowest = BED.lowest_after_transient
+    assert window["mode"] == "bed" and (window["x0"], window["x1"]) == (GRID.x0, GRID.x1)
+    assert window["y0"] == pytest.approx(2 * pixel)  # default distributor margin: 2 pixels
+    assert lowest - 2 * pixel - pixel - 1e-9 <= window["y1"] <= lowest - 2 * pixel + 1e-9
+    # Measured surfaces: min/mean/max of the frames after the spin-up (bubbles do not lower them).
+    surface = window["surface"]
+    assert surface["min"] == pytest.approx(lowest, abs=pixel)
+    assert surface["max"] == pytest.approx(BED.height + BED.amplitude, abs=pixel)
+    assert surface["mean"] == pytest.approx(BED.height, abs=pixel)
+    assert surface["count"] == sum(t >= SPIN_UP for t in TIMES)
+    # ... the collapsed start lies below the window top: it did not set it.
+    assert BED.surface(0.0) < window["y1"]
+    with open(tmp_path / "auto" / "bed_surface.csv") as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == len(TIMES)
+    assert float(rows[0]["surface"]) == pytest.approx(BED.surface(0.0), abs=pixel)
+    # Bubbles: the bed-window surface statistic is the frames' bed surface.
+    assert summary["bubbles"]["free_surface_height"]["mean"] == pytest.approx(BED.height, abs=pixel)
+    assert summary["bubbles"]["D_b"]["mean"] == pytest.approx(0.02, abs=2 * pixel)
+    assert (tmp_path / "auto" / "snapshots.png").stat().st_size > 0 and "snapshots.png" in summary["figures"]
+    # Without the spin-up the transient's collapsed surface sets the window top.
+    early = run_analysis(_source(random_centres(GRID, BED, bubbles=8)),
+                         AnalysisSettings(frequency=5.0, spin_up=0.0, progress=False, bubbles=False),
+                         tmp_path / "early", "early")
+    assert early["window"]["y1"] <= BED.surface(0.0) - 2 * pixel + 1e-9
+
+
+def test_margins_given_window_and_too_shallow_bed(tmp_path):
+    source = _source(random_centres(GRID, BED, bubbles=8))
+    margins = BedWindowSettings(distributor_margin=0.01, surface_margin=0.02, wall_margin=0.006)
+    window = _analyse(source, tmp_path, "bed", bed_window=margins)["window"]
+    assert (window["x0"], window["x1"], window["y0"]) == pytest.approx((0.006, 0.194, 0.01))
+    assert window["y1"] <= BED.lowest_after_transient - 0.02 + 1e-9
+    # A window the user gave is used as it is (mode 'auto' -> 'given') ...
+    given_grid = PixelGrid(0.0, 0.2, 0.02, 0.1, 2e-3)
+    given = _analyse(_source(random_centres(given_grid, BED, bubbles=8), grid=given_grid, window_given=True),
+                     tmp_path / "given", "auto")["window"]
+    assert given["mode"] == "given" and (given["y0"], given["y1"]) == pytest.approx((0.02, 0.1))
+    # ... and the bed window can be searched inside it (particle dumps bin into --window).
+    tall_grid = PixelGrid(0.0, 0.2, 0.0, 0.3, 2e-3)
+    inside = _analyse(_source(random_centres(tall_grid, BED, bubbles=8), grid=tall_grid, window_given=True),
+                      tmp_path / "inside", "bed")["window"]
+    assert inside["mode"] == "bed" and inside["y1"] < BED.lowest_after_transient
+    shallow = HeavingBed(height=0.008, amplitude=0.0, collapse=0.0)
+    with pytest.raises(VibrobedError, match="bed too shallow for a window"):
+        _analyse(_source(grid=GRID, bed=shallow), tmp_path / "shallow", "bed")
+
+
+def test_second_reading_must_give_the_same_frames(tmp_path):
+    passes = iter([TIMES, TIMES[1:]])
+    source = FrameSource("synthetic", "changing", GRID, None,
+                         lambda: heaving_frames(GRID, BED, next(passes), random_centres(GRID, BED, 8)))
+    with pytest.raises(VibrobedError, match="second reading"):
+        _analyse(source, tmp_path)
+
+
+def test_time_mean_is_taken_after_the_spin_up():
+    from vibrobed.analysis import first_pass
+
+    first = first_pass(_source(), AnalysisSettings(spin_up=SPIN_UP, progress=False))
+    rows_always_bed = GRID.y_centres() < BED.lowest_after_transient
+    assert np.allclose(first.time_mean[rows_always_bed], 0.6, atol=1e-6)
+    # A row inside the heave is bed for part of the period only; the collapsed start is excluded.
+    row = int(np.searchsorted(GRID.y_centres(), BED.height))
+    late_times = [t for t in TIMES if t >= SPIN_UP]
+    expected = 0.6 * np.mean([BED.surface(t) > GRID.y_centres()[row] for t in late_times])
+    assert first.time_mean[row].mean() == pytest.approx(expected, abs=1e-6)
