@@ -38,6 +38,8 @@ from .errors import VibrobedError
 PAPER_AMPLITUDE = 4.5e-3  # [m]
 PAPER_FREQUENCY = 5.0  # [Hz] the frequency at which the amplitude was varied
 PAPER_U_UMF = 1.4
+#: A vibration strength above this is noted as close to lift-off.
+NEAR_LIFT_OFF = 0.9
 #: Beyond this distance (nearest_table1_row) the user's particles are far from every measured class.
 FAR_FROM_TABLE1 = 0.7
 
@@ -182,6 +184,9 @@ def recommend(inputs: DesignInputs, structure_map: dict | None = None) -> Design
     if gamma >= 1.0:
         notes.append(f"Gamma = {gamma:.2f} >= 1: the bed lifts off the distributor every cycle, outside the "
                      "regime of the paper; lower the amplitude")
+    elif gamma > NEAR_LIFT_OFF:
+        notes.append(f"Gamma = {gamma:.2f} is close to lift-off (1); the paper's optimum was Gamma = "
+                     f"{paper_gamma:.2f}: consider a smaller amplitude (--amplitude)")
 
     # -- gas flow -------------------------------------------------------------------------
     if inputs.umf is not None:

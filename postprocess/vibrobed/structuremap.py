@@ -375,7 +375,7 @@ def cmd_map(args: argparse.Namespace) -> int:
                                          spin_up)
             label = point.case
             if point.width is not None and point.h0 is not None:
-                label = f"W {1000 * point.width:g} mm, h0 {1000 * point.h0:g} mm"
+                label = f"{point.case}: W {1000 * point.width:g} mm, h0 {1000 * point.h0:g} mm"
             content["bands"].append({"case": point.case, "label": label, "width": point.width, "h0": point.h0,
                                      **profile})
         draw_scaleup(content["bands"], output / "scaleup.png")

@@ -80,6 +80,11 @@ def test_amplitude_is_reduced_when_4_5_mm_would_lift_the_bed_off():
     assert design.quantities["amplitude"].basis == "assumption"
     forced = recommend(DesignInputs(d_p=238e-6, rho_p=2500.0, h0=0.01, width=0.2, amplitude=8e-3))
     assert _value(forced, "Gamma") > 1 and any("lifts off" in n for n in forced.notes)
+    # 500 um, 6000 kg/m3 in a 2 cm bed: 7.4 Hz, 4.5 mm gives Gamma 0.99 -- kept, with a note
+    close = recommend(DesignInputs(d_p=500e-6, rho_p=6000.0, h0=0.02, width=0.4))
+    assert 0.9 < _value(close, "Gamma") < 1 and _value(close, "amplitude") == 4.5e-3
+    assert any("close to lift-off" in n for n in close.notes)
+    assert not any("lift-off" in n for n in recommend(PAPER_BED).notes)
 
 
 def test_given_inputs_replace_the_defaults_and_say_so():

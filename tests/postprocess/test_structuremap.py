@@ -166,7 +166,7 @@ def test_map_with_bands_writes_the_scaleup_plot(split_case, tmp_path):
     content = json.loads((out / "map.json").read_text())
     assert (out / "scaleup.png").stat().st_size > 0
     (profile,) = content["bands"]
-    assert profile["label"] == "W 200 mm, h0 100 mm"
+    assert profile["label"] == "split: W 200 mm, h0 100 mm"
     from vibrobed.design import structure_fade_height
 
     fade = structure_fade_height(content)
