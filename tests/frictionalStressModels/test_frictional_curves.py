@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-import frictional_reference as ref
+from vibrobed import closures as ref
 from foam_apps import foam, read_csv, read_metadata
 
 pytestmark = pytest.mark.foam
@@ -32,9 +32,9 @@ def test_curves_follow_spec(foam_env, tmp_path, model):
 
     got = read_csv(out)
     assert len(got["alpha"]) == 85
-    s = ref.state(ref.gradient(10.0, 0.5), 1e-5, 238e-6, 2500.0)
+    s = ref.strain_state(ref.shear_gradient(10.0, 0.5), 1e-5, 238e-6, 2500.0)
     for i, a in enumerate(got["alpha"]):
-        want = ref.values(model, a, s, 0.5, 0.63)
+        want = ref.frictional_values(model, a, s, 0.5, 0.63)
         for key in ("Pc", "Pf", "PfPrime", "nuf", "muf"):
             assert got[key][i] == pytest.approx(want[key], rel=1e-8, abs=1e-300), (key, a)
     np.testing.assert_allclose(got["muf"], 2500.0 * got["alpha"] * got["nuf"], rtol=1e-10)

@@ -3,7 +3,7 @@
 The C++ application testFrictionalStressModels evaluates each model on a row of
 cells of a real twoPhaseEulerFoam phaseModel (through the same calls
 kineticTheory makes) and checks its own consistency; here the values are
-compared with the independent Python implementation in frictional_reference.
+compared with the independent Python implementation in vibrobed.closures.
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import frictional_reference as ref
+from vibrobed import closures as ref
 from foam_apps import foam, foam_list, read_csv
 
 pytestmark = pytest.mark.foam
@@ -61,15 +61,15 @@ def near_branch(a: float) -> bool:
 @pytest.mark.parametrize("case", list(STRAIN_STATES))
 def test_values_match_spec(foam_env, tmp_path, model, case):
     gamma_dot, div_u, Theta = STRAIN_STATES[case]
-    G = ref.gradient(gamma_dot, div_u)
+    G = ref.shear_gradient(gamma_dot, div_u)
     got, _ = run_app(foam_env, tmp_path, model, ALPHAS, G, Theta)
-    s = ref.state(G, Theta, D_P, RHO_P)
+    s = ref.strain_state(G, Theta, D_P, RHO_P)
 
     # The state the model saw is the one asked for
     np.testing.assert_allclose(got["divU"], s.divU, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(got["gammaDot"], s.gammaDot, rtol=1e-9)
 
-    expected = [ref.values(model, a, s, A_MINF, A_MAX) for a in ALPHAS]
+    expected = [ref.frictional_values(model, a, s, A_MINF, A_MAX) for a in ALPHAS]
     for key in ("Pc", "Pf", "PfPrime", "nuf", "muf"):
         want = np.array([e[key] for e in expected])
         np.testing.assert_allclose(got[key], want, rtol=1e-8, atol=1e-300,
@@ -104,7 +104,7 @@ def test_values_match_spec(foam_env, tmp_path, model, case):
 def test_continuity_of_critical_pressure(foam_env, tmp_path, model):
     eps = 1e-9
     alphas = [A_MINF - eps, A_MINF + eps, 0.55, A_SWITCH - eps, A_SWITCH + eps, A_MAX - eps, A_MAX + eps]
-    got, _ = run_app(foam_env, tmp_path, model, alphas, ref.gradient(10.0, 0.0), 0.0)
+    got, _ = run_app(foam_env, tmp_path, model, alphas, ref.shear_gradient(10.0, 0.0), 0.0)
     pc = got["Pc"]
     assert pc[0] == 0
     if model == "SchaefferAlphaMax":
@@ -129,17 +129,17 @@ def test_continuity_of_critical_pressure(foam_env, tmp_path, model):
 
 def test_theta_from_registry_and_warning(foam_env, tmp_path):
     """Theta.<phase> enters zeta; without the field the model uses 0 and warns once."""
-    G = ref.gradient(1.0, 0.5)
+    G = ref.shear_gradient(1.0, 0.5)
     alphas = [0.55, 0.6, 0.62]
     with_theta, _ = run_app(foam_env, tmp_path, "GuoBoyce", alphas, G, 1e-3)
-    s = ref.state(G, 1e-3, D_P, RHO_P)
-    want = [ref.values("GuoBoyce", a, s, A_MINF, A_MAX)["Pf"] for a in alphas]
+    s = ref.strain_state(G, 1e-3, D_P, RHO_P)
+    want = [ref.frictional_values("GuoBoyce", a, s, A_MINF, A_MAX)["Pf"] for a in alphas]
     np.testing.assert_allclose(with_theta["Pf"], want, rtol=1e-8)
 
     (tmp_path / "none").mkdir()
     without, log = run_app(foam_env, tmp_path / "none", "GuoBoyce", alphas, G, 1e-3, ["-noTheta"])
-    s0 = ref.state(G, 0.0, D_P, RHO_P)
-    want0 = [ref.values("GuoBoyce", a, s0, A_MINF, A_MAX)["Pf"] for a in alphas]
+    s0 = ref.strain_state(G, 0.0, D_P, RHO_P)
+    want0 = [ref.frictional_values("GuoBoyce", a, s0, A_MINF, A_MAX)["Pf"] for a in alphas]
     np.testing.assert_allclose(without["Pf"], want0, rtol=1e-8)
     assert log.count("Theta.particles not found") == 1
     # Theta reduces X under dilation, so P_f is larger with it
@@ -157,10 +157,10 @@ def test_face_averaged_strain_rate_equals_cell_centred_on_a_linear_field(foam_en
                          f"alphaMinFriction {A_MINF};\n"
                          f"{model}Coeffs {{ {coeffs} strainRate faceAveraged; }}\n")
     gamma_dot, div_u, Theta = STRAIN_STATES["dilation"]
-    G = ref.gradient(gamma_dot, div_u)
+    G = ref.shear_gradient(gamma_dot, div_u)
     alphas = [0.52, 0.58, 0.6, 0.625, 0.635]
     got, _ = run_app(foam_env, tmp_path, model, alphas, G, Theta, ["-dict", str(dict_file)])
-    s = ref.state(G, Theta, D_P, RHO_P)
+    s = ref.strain_state(G, Theta, D_P, RHO_P)
     for key in ("Pc", "Pf", "PfPrime"):
-        want = np.array([ref.values(model, a, s, A_MINF, A_MAX)[key] for a in alphas])
+        want = np.array([ref.frictional_values(model, a, s, A_MINF, A_MAX)[key] for a in alphas])
         np.testing.assert_allclose(got[key], want, rtol=1e-8, atol=1e-300, err_msg=key)
