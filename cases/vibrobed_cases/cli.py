@@ -20,7 +20,7 @@ import json
 import sys
 from pathlib import Path
 
-from . import generator, slurm as slurmmod, sweep as sweepmod
+from . import cost, generator, slurm as slurmmod, sweep as sweepmod
 from .params import ParamError, load
 from .schema import markdown_reference
 
@@ -123,12 +123,18 @@ def main(argv: list[str] | None = None) -> int:
             print(EXAMPLE.read_text(), end="")
         elif args.cmd == "check":
             params = load(args.params, args.set)
+            if "slurm" in params.values:
+                limit = slurmmod.time_limit_seconds(params.values["slurm"]["time"])
+                late = cost.time_limit_warning(params, limit)
+                if late:
+                    params.warnings.append(late)
             if args.json:
-                print(json.dumps({"parameters": params.values, "resolved": params.resolved},
-                                 indent=2))
+                print(json.dumps({"parameters": params.values, "resolved": params.resolved,
+                                  "cost": cost.as_dict(cost.predict(params))}, indent=2))
             else:
                 print(f"{args.params}: valid")
                 print(_summary(params))
+                print(cost.summary_line(params))
             for w in params.warnings:
                 print(f"warning: {w}", file=sys.stderr)
         elif args.cmd == "new":

@@ -71,6 +71,23 @@ def settings(values: dict[str, dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def time_limit_seconds(value: str | int) -> float:
+    """A SLURM time limit in seconds: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS."""
+    if isinstance(value, int):
+        return 60.0 * value
+    days, _, rest = value.strip().rpartition("-")
+    parts = [int(x) for x in rest.split(":")]
+    if days:
+        parts += [0] * (3 - len(parts))
+        h, m, sec = parts
+        return 86400.0 * int(days) + 3600.0 * h + 60.0 * m + sec
+    if len(parts) == 1:
+        return 60.0 * parts[0]
+    if len(parts) == 2:
+        return 60.0 * parts[0] + parts[1]
+    return 3600.0 * parts[0] + 60.0 * parts[1] + parts[2]
+
+
 def default_environment() -> str:
     """The shell line that loads OpenFOAM and vibroBed in a job: the etc/bashrc of this
     vibroBed (``$VIBROBED_DIR`` when it is set, else the checkout this package lives in)."""

@@ -1,0 +1,60 @@
+"""vibroBed: the predicted CPU time of ``vibrobed-case check`` against a measured run.
+
+The prediction's coefficients come from the tutorial at 4 mm (1 period, 1 rank); here the
+tutorial runs at 6 mm for 2 periods on 1 rank (about 10 s CPU) and its solver CPU time
+(ExecutionTime) must be within a factor 1.5 of the prediction.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from vibrobed_cases import cost, slurm
+from vibrobed_cases.params import load
+
+TUTORIAL = (Path(__file__).resolve().parents[2] / "tutorials" / "vibratedTwoPhaseEulerFoam"
+            / "vibratedBed2D" / "params.toml")
+
+
+def test_the_fit_reproduces_its_own_run():
+    # the tutorial, 1 period on 1 rank: the run the coefficients were measured on
+    p = cost.predict(load(TUTORIAL, ["run.ranks=1", "time.end_periods=1"]))
+    assert p.cells == 4350
+    assert p.steps == pytest.approx(742)
+    assert p.cpu_seconds == pytest.approx(25.9)
+    # longer runs add dt_max steps; 2 ranks halve the wall time
+    q = cost.predict(load(TUTORIAL, ["time.end_periods=3"]))
+    assert q.steps == pytest.approx(742 + 2 * 200) and q.wall_seconds == q.cpu_seconds / 2
+    assert cost.predict(load(TUTORIAL, ['case.solver="cfd-dem"', "vibration.start=0.1"])) is None
+
+
+def test_time_limit_warning():
+    params = load(TUTORIAL, ["time.end_periods=40"])
+    wall = cost.predict(params).wall_seconds
+    assert cost.time_limit_warning(params, wall * 2) is None
+    warning = cost.time_limit_warning(params, slurm.time_limit_seconds("00:01:00"))
+    assert warning.startswith("slurm.time: the job's limit (60 s) is below the predicted")
+    assert slurm.time_limit_seconds("1-02:03:04") == 86400 + 2 * 3600 + 3 * 60 + 4
+    assert slurm.time_limit_seconds(90) == slurm.time_limit_seconds("90") == 5400
+    assert slurm.time_limit_seconds("2-6") == 2 * 86400 + 6 * 3600
+    assert slurm.time_limit_seconds("10:30") == 630
+
+
+@pytest.mark.foam
+def test_prediction_within_a_factor_of_1_5(run_foam, tmp_path):
+    sets = ["run.ranks=1", "run.analyse=false", 'mesh.cell_size="6 mm"', "time.end_periods=2"]
+    case = tmp_path / "bed6mm"
+    run_foam(["vibrobed-case", "new", str(TUTORIAL), "-o", str(case), "-q",
+              *[a for s in sets for a in ("--set", s)]], cwd=tmp_path)
+    run_foam("nice -n 10 ./Allrun", cwd=case, timeout=600)
+    log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
+    cpu = float(re.findall(r"ExecutionTime = (\S+) s", log)[-1])
+    steps = len(re.findall(r"^Time = ", log, re.M))
+    p = cost.predict(load(TUTORIAL, sets))
+    print(f"6 mm, 2 periods, 1 rank: measured {cpu:.2f} s CPU in {steps} steps, predicted "
+          f"{p.cpu_seconds:.2f} s in {p.steps:.0f} steps (ratio {p.cpu_seconds / cpu:.2f})")
+    assert 1 / 1.5 <= p.cpu_seconds / cpu <= 1.5
