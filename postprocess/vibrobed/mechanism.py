@@ -188,7 +188,7 @@ def measure(pairs: Iterable[tuple[Frame, Frame]], settings: MechanismSettings) -
 # --------------------------------------------------------------------------- #
 
 def draw(alpha: Frame, pressure: Frame, found, result: BandRatio, path: Path, pressure_label: str,
-         depth_diameters: float = 1.0) -> dict:
+         depth_diameters: float = 1.0, unit: str = "Pa") -> dict:
     """Solids fraction and pressure side by side over the same window; returns the colour scales used."""
     from .plots import _figure, _save
 
@@ -214,9 +214,9 @@ def draw(alpha: Frame, pressure: Frame, found, result: BandRatio, path: Path, pr
         ax.set_xlabel("x [m]")
     axes[0].set_ylabel("y [m]")
     figure.colorbar(shown_alpha, ax=axes[0], label=f"solids fraction (scale {ALPHA_RANGE[0]:g}-{ALPHA_RANGE[1]:g})")
-    figure.colorbar(shown_p, ax=axes[1], label=f"{pressure_label} [Pa], scale {p_min:.3g}-{p_max:.3g}")
+    figure.colorbar(shown_p, ax=axes[1], label=f"{pressure_label} [{unit}], scale {p_min:.3g}-{p_max:.3g}")
     axes[0].set_title(f"t = {alpha.time:.3f} s, {found.x.size} bubbles", fontsize=8)
-    axes[1].set_title(f"band / same-height pressure = {result.ratio:.2f}", fontsize=8)
+    axes[1].set_title(f"band / same-height value = {result.ratio:.2f}", fontsize=8)
     figure.tight_layout()
     _save(figure, path)
     return {"solids_fraction": list(ALPHA_RANGE), "pressure": [p_min, p_max],
@@ -250,6 +250,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--dem-timestep", type=float, help="LIGGGHTS: DEM time step [s]")
     p.add_argument("--slab-thickness", type=float, default=0.01, help="LIGGGHTS: slab thickness [m] (default 0.01)")
     p.add_argument("--radius-field", default="radius", help="LIGGGHTS: per-particle radius field")
+    p.add_argument("--contact-force", type=float, metavar="RHO_P",
+                   help="LIGGGHTS: measure the mean contact force over weight per bin (paper Fig. 5, from the "
+                        "stress array) instead of the pressure; RHO_P = particle density [kg/m3]")
     p.add_argument("--start", type=float, default=-math.inf, help="first frame time [s]")
     p.add_argument("--end", type=float, default=math.inf, help="last frame time [s]")
     p.add_argument("--spin-up", type=float, default=0.0, help="ignore frames before this time [s] (default 0)")
@@ -282,8 +285,11 @@ def _pairs(args: argparse.Namespace) -> tuple[Iterator[tuple[Frame, Frame]], str
                  if args.start <= t.time <= args.end]
         if not timed:
             raise VibrobedError(f"missing frames: no dumps of {args.source} in the chosen time range")
-        return (demfields.dem_frame_pairs(timed, grid, args.slab_thickness, args.radius_field, args.pressure_field),
+        return (demfields.dem_frame_pairs(timed, grid, args.slab_thickness, args.radius_field, args.pressure_field,
+                                          args.contact_force),
                 f"LIGGGHTS dumps in {args.source}")
+    if args.contact_force is not None:
+        raise VibrobedError("--contact-force needs LIGGGHTS dumps (--kind liggghts)")
     if kind != "openfoam":
         raise VibrobedError(f"mechanism needs simulation frames (OpenFOAM VTK or LIGGGHTS dumps), not {kind}")
     alpha = open_source(args.source, SourceOptions(kind="openfoam", field=args.field, series=args.series,
@@ -310,14 +316,16 @@ def cmd_mechanism(args: argparse.Namespace) -> int:
     output = prepare_output_dir(args.output, args.overwrite)
     result = measure(pairs, settings)
     summary = {"source": description, "pressure_field": args.pressure_field,
+               "quantity": "pressure" if args.contact_force is None else "contact_force_over_weight",
                "settings": {"gas_threshold": args.threshold, "depth_diameters": args.depth,
                             "min_diameter_pixels": args.min_diameter_pixels, "spin_up": args.spin_up},
                **result.summary(), "figures": []}
     write_csv(output / "mechanism.csv", [r.as_dict() for r in result.ratios])
     if result.shown is not None:
         alpha, pressure, found, shown = result.shown
+        unit = "Pa" if args.contact_force is None else "-, contact force/weight"
         summary["colour_scales"] = draw(alpha, pressure, found, shown, output / "mechanism.png",
-                                        args.pressure_field, args.depth)
+                                        args.pressure_field, args.depth, unit)
         summary["figure_time"] = alpha.time
         summary["figures"].append("mechanism.png")
     write_json(output / "mechanism.json", summary)

@@ -5,13 +5,16 @@ License: GPL-3.0-or-later
 
 import json
 import math
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
 import pyvista as pv
 
 from vibrobed.cli import main
-from vibrobed.demfields import binned_mean, dem_frame_pairs, force_over_weight, particle_pressure, read_per_atom
+from vibrobed.demfields import (binned_mean, binned_sum, contact_force_over_weight, dem_frame_pairs, force_over_weight,
+                                particle_pressure, read_per_atom)
 from vibrobed.errors import VibrobedError
 from vibrobed.frames import PixelGrid
 from vibrobed.readers import TimedFile, bin_particles
@@ -56,6 +59,13 @@ def test_anisotropic_stress_uses_the_trace_and_sums_are_conserved():
     inside = (positions[:, 0] >= 0) & (positions[:, 0] < 0.02) & (positions[:, 1] >= 0) & (positions[:, 1] < 0.02)
     assert pressure.sum() * GRID.pixel_area * SLAB == pytest.approx(-stress[inside].sum() / 3.0, rel=1e-12)
     assert inside.sum() < 500  # some particles lie outside and are left out
+    # mass and force sums over the bins are those of the particles inside the window
+    radii = rng.uniform(2e-4, 5e-4, 500)
+    alpha = bin_particles(positions, radii, GRID, SLAB)
+    mass = 2500.0 * 4.0 / 3.0 * math.pi * radii**3
+    assert (alpha * GRID.pixel_area * SLAB * 2500.0).sum() == pytest.approx(mass[inside].sum(), rel=1e-12)
+    forces = rng.normal(0.0, 1e-4, 500)
+    assert binned_sum(positions, forces, GRID).sum() == pytest.approx(forces[inside].sum(), rel=1e-12)
 
 
 def test_force_over_weight_and_binned_mean():
@@ -77,10 +87,12 @@ def test_force_over_weight_and_binned_mean():
         force_over_weight(forces[:, :2], radii, 2500.0)
 
 
-def _dump(path, positions, radius, stress, split=True):
+def _dump(path, positions, radius, stress, split=True, grouped=False):
     cloud = pv.PolyData(positions)
     cloud.point_data["radius"] = np.full(len(positions), radius)
-    if split:
+    if grouped:
+        cloud.point_data["c_stress[1-3]"] = stress  # how LIGGGHTS 3.8 writes it
+    elif split:
         for k in range(3):
             cloud.point_data[f"c_stress[{k + 1}]"] = stress[:, k]
     else:
@@ -89,12 +101,13 @@ def _dump(path, positions, radius, stress, split=True):
     return path
 
 
-def test_dump_reading_in_both_layouts(tmp_path):
+def test_dump_reading_in_all_layouts(tmp_path):
     positions = _lattice()
     stress = np.zeros((len(positions), 3))
     stress[:] = -2000.0 * _particle_volume()
     files = [TimedFile(0.0, _dump(tmp_path / "dump0.vtk", positions, RADIUS, stress, split=True)),
-             TimedFile(1e-3, _dump(tmp_path / "dump100.vtk", positions, RADIUS, stress, split=False))]
+             TimedFile(1e-3, _dump(tmp_path / "dump100.vtk", positions, RADIUS, stress, split=False)),
+             TimedFile(2e-3, _dump(tmp_path / "dump200.vtk", positions, RADIUS, stress, grouped=True))]
     pairs = list(dem_frame_pairs(files, GRID, SLAB, stress_field="c_stress"))
     solids_fraction = 16 * _particle_volume() / (GRID.pixel_area * SLAB)
     for alpha, pressure in pairs:
@@ -126,3 +139,88 @@ def test_mechanism_on_dem_dumps_with_a_stressed_cap_below_a_void(tmp_path):
     content = json.loads((out / "mechanism.json").read_text())
     assert content["frames"] == 2
     assert content["ratio"]["mean"] == pytest.approx(2.0, rel=1e-9)
+    # the same cap seen as contact force over weight (from the stress trace): also twice its surroundings
+    assert main(["mechanism", str(tmp_path / "post"), "--kind", "liggghts", "--pressure-field", "c_stress",
+                 "--contact-force", "2500", "--window", "0", "0.04", "0", "0.04", "--pixel-size", "2e-3",
+                 "--slab-thickness", str(SLAB), "--dem-timestep", "1e-5", "-o", str(tmp_path / "out2")]) == 0
+    content = json.loads((tmp_path / "out2" / "mechanism.json").read_text())
+    assert content["quantity"] == "contact_force_over_weight"
+    assert content["ratio"]["mean"] == pytest.approx(2.0, rel=1e-9)
+
+
+def test_contact_force_from_the_stress_trace():
+    """One contact of normal force F along the line of centres: -tr(s) = 1/2 (2r) F for each sphere."""
+    weight = 2500.0 * _particle_volume() * 9.81
+    stress = np.array([[0.0, -0.5 * 2 * RADIUS * 3 * weight, 0.0], [-0.1, -0.2, -0.3]])
+    ratio = contact_force_over_weight(stress, np.full(2, RADIUS), 2500.0)
+    assert ratio[0] == pytest.approx(3.0)
+    assert ratio[1] == pytest.approx(0.6 / RADIUS / weight)
+
+
+SETTLE = """# vibroBed test: a simple-cubic lattice of 1 mm spheres settles on a floor, frictionless
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region domain block 0 0.006 0 0.03 0 0.003 units box
+create_box 1 domain
+neighbor 0.0002 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 5e6
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.1
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.0
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-5
+fix w0 all wall/gran model hertz tangential history primitive type 1 xplane 0
+fix w1 all wall/gran model hertz tangential history primitive type 1 xplane 0.006
+fix w2 all wall/gran model hertz tangential history primitive type 1 yplane 0
+fix w3 all wall/gran model hertz tangential history primitive type 1 yplane 0.03
+fix w4 all wall/gran model hertz tangential history primitive type 1 zplane 0
+fix w5 all wall/gran model hertz tangential history primitive type 1 zplane 0.003
+lattice sc 0.00105 origin 0.5 0.5 0.5
+region bed block 0 0.0059 0 0.02 0 0.0029 units box
+create_atoms 1 region bed units box
+set group all diameter 0.001 density 2500
+fix gravi all gravity 9.81 vector 0 -1 0
+fix integr all nve/sphere
+compute stress all stress/atom
+run 60000
+dump d1 all custom/vtk 1 post/dump*.vtk id x y z radius fx fy fz c_stress[1] c_stress[2] c_stress[3]
+run 0
+"""
+
+
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs the liggghts executable")
+def test_settled_liggghts_packing_balances_gravity(tmp_path):
+    """Columns of n frictionless spheres at rest: the k-th from the top carries (2k-1) weights of contact
+    force (k-1 from above, k from below), and the vertical virial of the bed is M g (y_cm - y_bottom)."""
+    (tmp_path / "post").mkdir()
+    (tmp_path / "in.settle").write_text(SETTLE)
+    subprocess.run(["nice", "liggghts", "-in", "in.settle", "-log", "log.liggghts"], cwd=tmp_path, check=True,
+                   stdout=subprocess.DEVNULL)
+    dump = tmp_path / "post" / "dump60000.vtk"
+    particles = pv.read(dump)
+    stress = read_per_atom(particles, "c_stress", 3, dump.name)  # LIGGGHTS writes 'c_stress[1-3]'
+    radii = read_per_atom(particles, "radius", 1, dump.name).ravel()
+    y = np.asarray(particles.points)[:, 1]
+    mass = 2500.0 * 4.0 / 3.0 * math.pi * radii**3
+    virial = -stress[:, 1].sum()
+    assert virial == pytest.approx(mass.sum() * 9.81 * (np.average(y, weights=mass) - y.min()), rel=5e-3)
+    layer = np.rint((y.max() - y) / 1e-3).astype(int) + 1  # 1 = top
+    ratio = contact_force_over_weight(stress, radii, 2500.0)
+    n = layer.max()
+    for k in range(1, n):
+        assert ratio[layer == k] == pytest.approx(2 * k - 1, rel=1e-2)
+    assert ratio[layer == n] == pytest.approx(n - 1, rel=1e-2)  # the floor contact is not a pair
+    # the dumped net force of a particle at rest is about zero: not the contact force
+    net = force_over_weight(read_per_atom(particles, "f", 3, dump.name), radii, 2500.0)
+    assert net.max() < 0.05
+    # binned pressure: positive, and its bin sum is the particles' -tr(s)/3
+    grid = PixelGrid(0.0, 0.006, 0.0, 0.02, 1e-3)
+    pressure = particle_pressure(np.asarray(particles.points), stress, grid, 0.003)
+    assert (pressure[:5] > 0).all()
+    assert pressure.sum() * grid.pixel_area * 0.003 == pytest.approx(-stress.sum() / 3.0, rel=1e-9)
