@@ -100,10 +100,10 @@ def _mean(values: np.ndarray, ones: np.ndarray) -> float:
     return float(np.dot(values, ones)) / values.size
 
 
-def _normalise(values: np.ndarray, ones: np.ndarray, scale: float, floor: float) -> np.ndarray | None:
-    """Zero mean, unit norm, float32 (a float64 scalar would promote the whole array);
-    None when the standard deviation is at most ``floor`` x ``scale``."""
-    centred = values - np.float32(_mean(values, ones))
+def _normalise(values: np.ndarray, mean: float, scale: float, floor: float) -> np.ndarray | None:
+    """Zero mean (``mean`` is that of ``values``), unit norm, float32 (a float64 scalar would
+    promote the whole array); None when the standard deviation is at most ``floor`` x ``scale``."""
+    centred = values - np.float32(mean)
     norm = float(np.sqrt(np.dot(centred, centred)))
     # Also a uniform frame leaves float32 rounding (~1e-7 |mean|) after centring:
     # the 1e-5 bound keeps its r undefined even with the floor set to zero.
@@ -197,7 +197,8 @@ class PeriodicCorrelator:
             )
         if self._ones is None or self._ones.size != values.size:
             self._ones = np.ones(values.size, dtype=np.float32)
-        scale = abs(_mean(values, self._ones))
+        mean = _mean(values, self._ones)
+        scale = abs(mean)
         fluctuation = None
         if self._time_mean is not None:
             if self._time_mean_values is None:
@@ -205,8 +206,9 @@ class PeriodicCorrelator:
                     raise VibrobedError(f"the time-mean field {self._time_mean.shape} does not match the frames "
                                         f"{data.shape}")
                 self._time_mean_values = self._valid_values(self._time_mean).astype(np.float32)
-            fluctuation = _normalise(values - self._time_mean_values, self._ones, scale, self.variance_floor)
-        return _Buffered(time, _normalise(values, self._ones, scale, self.variance_floor), fluctuation,
+            departure = values - self._time_mean_values
+            fluctuation = _normalise(departure, _mean(departure, self._ones), scale, self.variance_floor)
+        return _Buffered(time, _normalise(values, mean, scale, self.variance_floor), fluctuation,
                          data if keep_raw else None)
 
     def _partner(self, target: float, tolerance: float, now: float, lag: float) -> tuple[_Buffered | None, bool]:
