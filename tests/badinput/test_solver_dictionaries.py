@@ -47,11 +47,11 @@ TURB = "constant/turbulenceProperties.particles"
 # name: (file, pattern, replacement, words the message must hold)
 BAD = {
     "frequency_zero": (FRAME, r"frequency\s+[^;]+;", "frequency 0;",
-                       ["Entry frequency must be > 0, got 0", "frameMotionProperties"]),
+                       ["Entry 'frequency' = 0", "0 < frequency", "frameMotionProperties"]),
     "frequency_negative": (FRAME, r"frequency\s+[^;]+;", "frequency -5;",
-                           ["Entry frequency must be > 0, got -5"]),
+                           ["Entry 'frequency' = -5", "out of range"]),
     "amplitude_negative": (FRAME, r"amplitude\s+[^;]+;", "amplitude -0.0045;",
-                           ["Entry amplitude must be >= 0, got -0.0045"]),
+                           ["Entry 'amplitude' = -0.0045", "0 <= amplitude"]),
     "frequency_missing": (FRAME, r"frequency\s+[^;]+;", "",
                           ["frequency", "not found", "sinusoidalCoeffs"]),
     "frequency_not_a_number": (FRAME, r"frequency\s+[^;]+;", "frequency fast;",

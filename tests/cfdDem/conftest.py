@@ -19,8 +19,9 @@ def cfddem_run(tmp_path, run_foam):
     """Write a CfdDemCase into tmp_path/<name>, mesh it and run the solver."""
 
     def run(case: CfdDemCase, name: str = "case", np_: int = 1, check: bool = True,
-            mesh: bool = True):
-        path = case.write(tmp_path / name)
+            mesh: bool = True, write: bool = True):
+        """write=False: run the files already in tmp_path/<name> (edited by the test)."""
+        path = case.write(tmp_path / name) if write else tmp_path / name
         if mesh:
             run_foam(["blockMesh"], cwd=path, log="log.blockMesh")
         if np_ == 1:

@@ -200,9 +200,9 @@ def test_particle_and_gas_feel_the_same_frame_gravity(cfddem_run):
     y_exp = y_free - A * math.sin(w * T_end) + A * w * T_end  # with a(t) = -A w^2 sin(wt)
     assert abs(row[2] - y_exp) < 0.02 * abs(y_free - y_exp)
     assert row[5] == pytest.approx(-G * T_end + A * w * (1 - math.cos(w * T_end)), abs=2e-3)
-    # the gas side logged the same g_eff(t) = g - a(t)
+    # the gas side logged the same g_eff(t) = g - a(t) (column gEff_y of frameMotion.dat)
     data = np.loadtxt(case / "postProcessing" / "frameMotion" / "0" / "frameMotion.dat")
-    t, gy = data[:, 0], data[:, 8]
+    t, gy = data[:, 0], data[:, 11]
     assert np.allclose(gy, -G + A * w**2 * np.sin(w * t), atol=1e-9 * A * w**2 + 1e-9)
 
 
@@ -254,3 +254,38 @@ def test_liggghts_replay_of_recorded_forces_follows_the_coupled_run(cfddem_run, 
         assert np.abs(coupled[:, 5]).max() > 0.01
         # ... and the replay is the same motion, to the dump's 6 digits
         assert np.allclose(alone[:, 1:7], coupled[:, 1:7], rtol=1e-5, atol=1e-9)
+
+
+# entry, bad value, words of the message (the shared coefficient check names the entry,
+# its value and the admissible range)
+BAD_COUPLING = {
+    "couplingInterval": ("0", ["Entry 'couplingInterval' = 0", "1 <= couplingInterval"]),
+    "coarseGrainingFactor": ("0.5", ["Entry 'coarseGrainingFactor' = 0.5",
+                                     "1 <= coarseGrainingFactor"]),
+    "minVoidFraction": ("1.5", ["Entry 'minVoidFraction' = 1.5", "0 < minVoidFraction < 1"]),
+    "rayleighFraction": ("0", ["Entry 'rayleighFraction' = 0", "0 < rayleighFraction <= 1"]),
+    "particleDumpInterval": ("-1", ["Entry 'particleDumpInterval' = -1",
+                                    "0 <= particleDumpInterval"]),
+    "youngsModulus": ("-1", ["Entry 'youngsModulus' = -1", "0 < youngsModulus"]),
+    "poissonsRatio": ("0.5", ["Entry 'poissonsRatio' = 0.5", "0 <= poissonsRatio < 0.5"]),
+    "subPointRadius": ("1.5", ["Entry 'subPointRadius' = 1.5", "0 < subPointRadius <= 1",
+                               "dividedCoeffs"]),
+    "smoothingPasses": ("-1", ["Entry 'smoothingPasses' = -1", "0 <= smoothingPasses",
+                               "dividedCoeffs"]),
+}
+
+
+@pytest.mark.parametrize("entry", list(BAD_COUPLING))
+def test_bad_coupling_coefficient_stops_naming_the_entry(cfddem_run, tmp_path, entry):
+    value, words = BAD_COUPLING[entry]
+    case = packed_bed(void_fraction="divided").write(tmp_path / "case")
+    coupling = case / "constant" / "couplingProperties"
+    text = coupling.read_text()
+    text, n = re.subn(rf"\b{entry}\s+[^;]+;", f"{entry} {value};", text)
+    coupling.write_text(text if n else text + f"{entry} {value};\n")
+    _, proc = cfddem_run(packed_bed(), name="case", check=False, write=False)
+    assert proc.returncode != 0
+    assert "FOAM FATAL IO ERROR" in proc.stdout and "Starting time loop" not in proc.stdout
+    assert "couplingProperties" in proc.stdout
+    for w in words:
+        assert w in proc.stdout, f"{entry}: {w!r} missing from\n{proc.stdout[-1500:]}"

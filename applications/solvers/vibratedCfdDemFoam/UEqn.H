@@ -1,7 +1,10 @@
-// vibroBed -- vibratedCfdDemFoam: volume-averaged gas momentum.
-// License: GPL-3.0-or-later
-//   d(eps U)/dt + div(phi U) - div(eps nu (grad U + dev2 grad U^T))
-//     = -eps grad p + eps g_eff - Ksl (U - Us)        (p, Ksl kinematic)
+/*---------------------------------------------------------------------------*\
+    vibroBed: vibratedCfdDemFoam - volume-averaged gas momentum
+    License: GPL-3.0-or-later
+
+        d(eps U)/dt + div(phi U) - div(eps nu (grad U + dev2 grad U^T))
+          = -eps grad p + eps g_eff - Ksl (U - Us)     (p, Ksl kinematic)
+\*---------------------------------------------------------------------------*/
 
 const volScalarField epsNu("epsNu", voidfraction*nu);
 

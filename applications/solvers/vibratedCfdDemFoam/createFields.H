@@ -1,4 +1,8 @@
-// vibroBed -- vibratedCfdDemFoam: fields.  License: GPL-3.0-or-later
+/*---------------------------------------------------------------------------*\
+    vibroBed: vibratedCfdDemFoam - gas fields, the coupling and the frame
+    motion
+    License: GPL-3.0-or-later
+\*---------------------------------------------------------------------------*/
 
 Info<< "Reading transportProperties\n" << endl;
 IOdictionary transportProperties
@@ -64,8 +68,11 @@ mesh.setFluxRequired(p.name());
 const bool fluxVelocity =
     piso.dict().getOrDefault<bool>("velocityFromFlux", true);
 
-frameAcceleration frame(runTime, g.value());
-Info<< "Frame motion: " << frameAcceleration::implementation() << endl;
+// container-frame motion (libvibroBedFrameMotion) and its log,
+// postProcessing/frameMotion/<startTime>/frameMotion.dat
+autoPtr<frameMotionModel> framePtr(frameMotionModel::New(runTime));
+const frameMotionModel& frame = framePtr();
+frameMotionLog frameLog(runTime, frame);
 
 uniformDimensionedVectorField gEff
 (

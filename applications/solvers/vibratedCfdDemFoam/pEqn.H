@@ -1,6 +1,9 @@
-// vibroBed -- vibratedCfdDemFoam: pressure equation on the superficial flux.
-// License: GPL-3.0-or-later
-//   div(eps_f^2 rAU grad p) = div(phiHbyA) + d(eps)/dt
+/*---------------------------------------------------------------------------*\
+    vibroBed: vibratedCfdDemFoam - pressure equation on the superficial flux
+    License: GPL-3.0-or-later
+
+        div(eps_f (eps rAU)_f grad p) = div(phiHbyA) + d(eps)/dt
+\*---------------------------------------------------------------------------*/
 
 {
     const volScalarField rAU(1.0/UEqn.A());
@@ -42,7 +45,8 @@
     {
         const volScalarField contErr(fvc::ddt(voidfraction) + fvc::div(phi));
         const scalar sumLocal =
-            runTime.deltaTValue()*mag(contErr)().weightedAverage(mesh.V()).value();
+            runTime.deltaTValue()
+           *mag(contErr)().weightedAverage(mesh.V()).value();
         Info<< "continuity error: sum local = " << sumLocal << endl;
     }
 

@@ -1,27 +1,42 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- vibratedCfdDemFoam
-    File:     vibratedCfdDemFoam.C
-    Purpose:  Unresolved CFD-DEM solver for vibrated gas-fluidized beds: a
-              volume-averaged incompressible gas (PISO on eps, U, p) coupled
-              in-process to LIGGGHTS 3.8, both in the container frame with
-              the same g_eff(t) = g - a_frame(t).
-    License:  GPL-3.0-or-later
+    vibroBed: vibratedCfdDemFoam - unresolved CFD-DEM solver for vibrated
+              gas-fluidized beds
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Application
+    vibratedCfdDemFoam
 
 Description
+    A volume-averaged incompressible gas (PISO on eps, U, p) coupled
+    in-process to LIGGGHTS 3.8, both in the container frame with the same
+    g_eff(t) = g - a_frame(t) from constant/frameMotionProperties
+    (libvibroBedFrameMotion).
+
     Per time step (deltaT = couplingInterval x DEM time step):
       g_eff at mid-step -> LIGGGHTS gravity; LIGGGHTS advances; particles
-      gathered -> void fraction, Ksl, Us; gas PISO with the momentum exchange
-      implicit in U; drag + pressure-gradient forces back to LIGGGHTS.
-    Writes both sides at write times (time directory + restart/liggghts_<t>).
-    See docs/solvers/vibratedCfdDemFoam.md.
+      gathered -> void fraction, Ksl, Us; gas PISO with the momentum
+      exchange implicit in U; drag + pressure-gradient forces back to
+      LIGGGHTS (the pieces of cfdDemCoupling).  The frame state of the new
+      time level goes to postProcessing/frameMotion/<startTime>/
+      frameMotion.dat (frameMotionLog, as vibratedTwoPhaseEulerFoam).
+    Writes both sides at write times (time directory +
+    restart/liggghts_<t>.restart).
+
+Usage
+    vibratedCfdDemFoam [-parallel]
+    with constant/couplingProperties (see cfdDemCoupling.H),
+    constant/transportProperties (nu, rho), constant/g, optionally
+    constant/frameMotionProperties, and in system/controlDict optionally
+    minStepsPerPeriod <N>.  See docs/solvers/vibratedCfdDemFoam.md.
+
 \*---------------------------------------------------------------------------*/
 
 #include "fvCFD.H"
 #include "pisoControl.H"
 #include "uniformDimensionedFields.H"
 #include "cfdDemCoupling.H"
-#include "frameAcceleration.H"
-#include "OFstream.H"
+#include "frameMotionModel.H"
+#include "coeffRange.H"
 
 int main(int argc, char *argv[])
 {
@@ -31,7 +46,7 @@ int main(int argc, char *argv[])
         "vibrated gas-fluidized beds, in the container frame."
     );
 
-    const double startWall = couplingTimers::wallNow();
+    const double startWall = cfdDem::couplingTimers::wallNow();
 
     #include "addCheckCaseOptions.H"
     #include "setRootCaseLists.H"
@@ -53,8 +68,10 @@ int main(int argc, char *argv[])
     runTime.setDeltaT(dtCouple);
 
     const scalar period = frame.period();
-    const label minSteps =
-        runTime.controlDict().getOrDefault<label>("minStepsPerPeriod", 0);
+    const label minSteps = readCheckedCoeff<label>
+    (
+        runTime.controlDict(), "minStepsPerPeriod", coeffRange::atLeast(0), 0
+    );
     if (period > 0 && minSteps > 0 && period/dtCouple < minSteps)
     {
         FatalIOErrorInFunction(runTime.controlDict())
@@ -64,28 +81,14 @@ int main(int argc, char *argv[])
             << exit(FatalIOError);
     }
 
-    autoPtr<OFstream> frameLog;
-    if (Pstream::master())
-    {
-        const fileName dir =
-            runTime.globalPath()/"postProcessing"/"frameMotion"
-           /runTime.timeName();
-        mkDir(dir);
-        frameLog.reset(new OFstream(dir/"frameMotion.dat"));
-        frameLog()
-            << "# t displacement_x displacement_y displacement_z "
-            << "acceleration_x acceleration_y acceleration_z "
-            << "gEff_x gEff_y gEff_z" << nl;
-    }
-
     // forces for the first DEM interval
     coupling.sendForces(U, p);
     // start-up: mesh, fields, LIGGGHTS script, first search structures
     coupling.timers().add
     (
         "startup",
-        couplingTimers::wallNow() - startWall,
-        couplingTimers::cpuNow()
+        cfdDem::couplingTimers::wallNow() - startWall,
+        cfdDem::couplingTimers::cpuNow()
     );
 
     Info<< "\nStarting time loop\n" << endl;
@@ -93,7 +96,10 @@ int main(int argc, char *argv[])
     while (runTime.run())
     {
         const scalar tMid = runTime.value() + 0.5*runTime.deltaTValue();
-        gEff = dimensionedVector("gEff", g.dimensions(), frame.gEffective(g.value(), tMid));
+        gEff = dimensionedVector
+        (
+            "gEff", g.dimensions(), frame.gEffective(g.value(), tMid)
+        );
 
         ++runTime;
         Info<< "Time = " << runTime.timeName() << nl << endl;
@@ -114,16 +120,8 @@ int main(int argc, char *argv[])
         coupling.sendForces(U, p);
 
         coupling.timers().start("output");
-        if (frameLog.valid())
-        {
-            const vector x = frame.displacement(tMid);
-            const vector a = frame.acceleration(tMid);
-            frameLog()
-                << tMid << ' ' << x.x() << ' ' << x.y() << ' ' << x.z() << ' '
-                << a.x() << ' ' << a.y() << ' ' << a.z() << ' '
-                << gEff.value().x() << ' ' << gEff.value().y() << ' '
-                << gEff.value().z() << nl;
-        }
+        // frame state of the new time level (the step used g_eff(tMid))
+        frameLog.write(runTime.value(), g.value());
 
         runTime.write();
         coupling.write();
@@ -144,8 +142,8 @@ int main(int argc, char *argv[])
     coupling.timers().add
     (
         "total",
-        couplingTimers::wallNow() - startWall,
-        couplingTimers::cpuNow()
+        cfdDem::couplingTimers::wallNow() - startWall,
+        cfdDem::couplingTimers::cpuNow()
     );
     coupling.printTimings();
     Info<< "End\n" << endl;

@@ -1,11 +1,7 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     cfdDemCoupling.C
-    Purpose:  Implementation of the gas side of the CFD-DEM coupling.
-    License:  GPL-3.0-or-later
+    vibroBed: gas side of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
-
-#include <mpi.h>
 
 #include "cfdDemCoupling.H"
 #include "fvc.H"
@@ -13,6 +9,7 @@
 #include "mathematicalConstants.H"
 #include "zeroGradientFvPatchFields.H"
 #include "Switch.H"
+#include "coeffRange.H"
 
 // * * * * * * * * * * * * * * * Private Functions * * * * * * * * * * * * //
 
@@ -31,10 +28,20 @@ Foam::fileName Foam::cfdDemCoupling::restartFile(const word& timeName) const
 void Foam::cfdDemCoupling::checkTimeStep() const
 {
     // Rayleigh time of the smallest parcel (Li et al. 2005 form)
-    scalar Y = dict_.getOrDefault<scalar>("youngsModulus", -1);
-    scalar nu = dict_.getOrDefault<scalar>("poissonsRatio", -1);
-    if (Y <= 0) Y = dem_->youngsModulus();
-    if (nu < 0) nu = dem_->poissonsRatio();
+    const scalar Y =
+        dict_.found("youngsModulus")
+      ? readCheckedCoeff<scalar>
+        (
+            dict_, "youngsModulus", coeffRange::above(0)
+        )
+      : dem_->youngsModulus();
+    const scalar nu =
+        dict_.found("poissonsRatio")
+      ? readCheckedCoeff<scalar>
+        (
+            dict_, "poissonsRatio", coeffRange::atLeastBelow(0, 0.5)
+        )
+      : dem_->poissonsRatio();
     if (Y <= 0 || nu < 0 || nu >= 0.5)
     {
         FatalIOErrorInFunction(dict_)
@@ -97,14 +104,44 @@ Foam::cfdDemCoupling::cfdDemCoupling
     ),
     rhoG_(rhoGas),
     muG_(muGas),
-    couplingInterval_(dict_.get<label>("couplingInterval")),
-    cg_(dict_.getOrDefault<scalar>("coarseGrainingFactor", 1)),
-    minVoidFraction_(dict_.getOrDefault<scalar>("minVoidFraction", 0.2)),
-    rayleighFraction_(dict_.getOrDefault<scalar>("rayleighFraction", 0.2)),
-    dumpInterval_(dict_.getOrDefault<scalar>("particleDumpInterval", 0)),
+    couplingInterval_
+    (
+        readCheckedCoeff<label>
+        (
+            dict_, "couplingInterval", coeffRange::atLeast(1)
+        )
+    ),
+    cg_
+    (
+        readCheckedCoeff<scalar>
+        (
+            dict_, "coarseGrainingFactor", coeffRange::atLeast(1), 1
+        )
+    ),
+    minVoidFraction_
+    (
+        readCheckedCoeff<scalar>
+        (
+            dict_, "minVoidFraction", coeffRange::between(0, 1), 0.2
+        )
+    ),
+    rayleighFraction_
+    (
+        readCheckedCoeff<scalar>
+        (
+            dict_, "rayleighFraction", coeffRange::aboveAtMost(0, 1), 0.2
+        )
+    ),
+    dumpInterval_
+    (
+        readCheckedCoeff<scalar>
+        (
+            dict_, "particleDumpInterval", coeffRange::atLeast(0), 0
+        )
+    ),
     dem_(),
-    voidFraction_(voidFractionModel::New(dict_, mesh)),
-    drag_(dragModel::New(dict_)),
+    voidFraction_(cfdDem::voidFractionModel::New(dict_, mesh)),
+    drag_(cfdDem::dragModel::New(dict_)),
     pressureGradient_(dict_),
     nLostTotal_(0),
     mappedVolume_(0),
@@ -147,40 +184,8 @@ Foam::cfdDemCoupling::cfdDemCoupling
         mesh,
         dimensionedVector(dimVelocity, Zero),
         zeroGradientFvPatchVectorField::typeName
-    ),
-    tDEM_(0), tExchange_(0), tMap_(0)
+    )
 {
-    if (couplingInterval_ < 1)
-    {
-        FatalIOErrorInFunction(dict_)
-            << "couplingInterval " << couplingInterval_ << " must be >= 1"
-            << exit(FatalIOError);
-    }
-    if (cg_ < 1)
-    {
-        FatalIOErrorInFunction(dict_)
-            << "coarseGrainingFactor " << cg_ << " must be >= 1"
-            << exit(FatalIOError);
-    }
-    if (minVoidFraction_ <= 0 || minVoidFraction_ >= 1)
-    {
-        FatalIOErrorInFunction(dict_)
-            << "minVoidFraction " << minVoidFraction_
-            << " must lie in (0, 1)" << exit(FatalIOError);
-    }
-    if (rayleighFraction_ <= 0 || rayleighFraction_ > 1)
-    {
-        FatalIOErrorInFunction(dict_)
-            << "rayleighFraction " << rayleighFraction_
-            << " must lie in (0, 1]" << exit(FatalIOError);
-    }
-    if (dumpInterval_ < 0)
-    {
-        FatalIOErrorInFunction(dict_)
-            << "particleDumpInterval " << dumpInterval_ << " must be >= 0"
-            << exit(FatalIOError);
-    }
-
     const Time& runTime = mesh.time();
     const fileName dir = caseDir();
     fileName script = dir/dict_.get<fileName>("liggghtsInput");
@@ -206,7 +211,7 @@ Foam::cfdDemCoupling::cfdDemCoupling
     }
 
     Info<< "CFD-DEM: starting LIGGGHTS with " << script << endl;
-    dem_.reset(new liggghtsBridge(dir, script, restart));
+    dem_.reset(new cfdDem::liggghtsBridge(dir, script, restart));
 
     if (dumpInterval_ > 0)
     {
@@ -227,7 +232,7 @@ Foam::cfdDemCoupling::cfdDemCoupling
     {
         record_.reset
         (
-            new forceRecord
+            new cfdDem::forceRecord
             (
                 dir/"forceRecord", couplingInterval_, dem_->timeStep()
             )
@@ -262,25 +267,28 @@ Foam::scalar Foam::cfdDemCoupling::particleVolume() const
 }
 
 
-void Foam::cfdDemCoupling::evolve(const vector& gEff)
+void Foam::cfdDemCoupling::writeGravity(const vector& gEff)
 {
-    const double t0 = MPI_Wtime();
-    timers_.start("DEM");
+    timers_.start("setGravity");
     dem_->setGravity(gEff);
     if (record_.valid()) record_->write(gEff);
-    dem_->run(couplingInterval_);
-    timers_.stop("DEM");
-    tDEM_ += MPI_Wtime() - t0;
+    timers_.stop("setGravity");
 }
 
 
-void Foam::cfdDemCoupling::update(const volVectorField& U)
+void Foam::cfdDemCoupling::advanceDem()
 {
-    double t0 = MPI_Wtime();
+    timers_.start("DEM");
+    dem_->run(couplingInterval_);
+    timers_.stop("DEM");
+}
+
+
+void Foam::cfdDemCoupling::readParticles()
+{
     timers_.start("gather");
     const label nLost = dem_->gather(parts_);
     timers_.stop("gather");
-    tExchange_ += MPI_Wtime() - t0;
     if (nLost > 0)
     {
         nLostTotal_ += nLost;
@@ -289,35 +297,40 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
             << nLostTotal_ << " in total, " << parts_.size()
             << " remain) at t = " << mesh_.time().timeName() << endl;
     }
+}
 
-    t0 = MPI_Wtime();
+
+void Foam::cfdDemCoupling::locateParticles()
+{
     timers_.start("locate");
     voidFraction_->locateCentres(parts_, centreCell_);
 
     // particles whose centre no rank holds
+    labelList held(parts_.size(), 0);
+    forAll(centreCell_, i)
     {
-        List<int> held(parts_.size(), 0);
-        forAll(centreCell_, i) held[i] = (centreCell_[i] >= 0);
-        if (Pstream::parRun())
-        {
-            MPI_Allreduce
-            (
-                MPI_IN_PLACE, held.data(), int(held.size()), MPI_INT,
-                MPI_SUM, MPI_COMM_WORLD
-            );
-        }
-        label nOutside = 0;
-        forAll(held, i) if (held[i] == 0) ++nOutside;
-        if (nOutside > 0)
-        {
-            WarningInFunction
-                << nOutside << " of " << parts_.size() << " particles lie "
-                << "outside the gas mesh at t = " << mesh_.time().timeName()
-                << "; they feel no gas force" << endl;
-        }
+        held[i] = (centreCell_[i] >= 0);
     }
-
+    Pstream::listCombineGather(held, plusEqOp<label>());
+    Pstream::listCombineScatter(held);
+    label nOutside = 0;
+    forAll(held, i)
+    {
+        if (held[i] == 0) ++nOutside;
+    }
+    if (nOutside > 0)
+    {
+        WarningInFunction
+            << nOutside << " of " << parts_.size() << " particles lie "
+            << "outside the gas mesh at t = " << mesh_.time().timeName()
+            << "; they feel no gas force" << endl;
+    }
     timers_.stop("locate");
+}
+
+
+void Foam::cfdDemCoupling::updateVoidFraction()
+{
     timers_.start("voidFraction");
     const scalarField& V = mesh_.V();
     scalarField solidVolume(mesh_.nCells(), Zero);
@@ -365,9 +378,14 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
     }
     voidfraction_.correctBoundaryConditions();
     timers_.stop("voidFraction");
+}
 
-    // per-particle drag coefficients and the gas-side exchange fields
+
+void Foam::cfdDemCoupling::updateExchange(const volVectorField& U)
+{
     timers_.start("drag");
+    const scalarField& V = mesh_.V();
+    const scalarField& eps = voidfraction_.primitiveField();
     const scalar cg3 = cg_*cg_*cg_;
     C_.setSize(parts_.size());
     C_ = 0;
@@ -378,7 +396,8 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
         const label c = centreCell_[i];
         if (c < 0) continue;
         const scalar magUr = mag(U[c] - parts_.v[i]);
-        C_[i] = cg3*drag_->coeff(eps[c], parts_.d[i]/cg_, magUr, rhoG_, muG_);
+        C_[i] =
+            cg3*drag_->coeff(eps[c], parts_.d[i]/cg_, magUr, rhoG_, muG_);
         CSum[c] += C_[i];
         CuSum[c] += C_[i]*parts_.v[i];
     }
@@ -391,7 +410,57 @@ void Foam::cfdDemCoupling::update(const volVectorField& U)
     }
     Us_.correctBoundaryConditions();
     timers_.stop("drag");
-    tMap_ += MPI_Wtime() - t0;
+}
+
+
+void Foam::cfdDemCoupling::computeForces
+(
+    const volVectorField& U,
+    const volScalarField& p
+)
+{
+    timers_.start("forces");
+    // p is kinematic (p/rho_g)
+    const volVectorField gradp(rhoG_*fvc::grad(p));
+
+    F_.setSize(parts_.size());
+    F_ = Zero;
+    forAll(centreCell_, i)
+    {
+        const label c = centreCell_[i];
+        if (c < 0) continue;
+        F_[i] =
+            C_[i]*(U[c] - parts_.v[i])
+          + pressureGradient_.force(parts_.volume(i), gradp[c]);
+    }
+    timers_.stop("forces");
+}
+
+
+void Foam::cfdDemCoupling::writeForces()
+{
+    timers_.start("setForces");
+    Pstream::listCombineGather(F_, plusEqOp<vector>());
+    Pstream::listCombineScatter(F_);
+    dem_->setForces(parts_, F_);
+    if (record_.valid()) record_->setForces(parts_.tag, F_);
+    timers_.stop("setForces");
+}
+
+
+void Foam::cfdDemCoupling::evolve(const vector& gEff)
+{
+    writeGravity(gEff);
+    advanceDem();
+}
+
+
+void Foam::cfdDemCoupling::update(const volVectorField& U)
+{
+    readParticles();
+    locateParticles();
+    updateVoidFraction();
+    updateExchange(U);
 }
 
 
@@ -401,40 +470,8 @@ void Foam::cfdDemCoupling::sendForces
     const volScalarField& p
 )
 {
-    double t0 = MPI_Wtime();
-    timers_.start("forces");
-    // p is kinematic (p/rho_g)
-    const volVectorField gradp(rhoG_*fvc::grad(p));
-
-    List<double> F(3*parts_.size(), 0.0);
-    forAll(centreCell_, i)
-    {
-        const label c = centreCell_[i];
-        if (c < 0) continue;
-        const vector Fi =
-            C_[i]*(U[c] - parts_.v[i])
-          + pressureGradient_.force(parts_.volume(i), gradp[c]);
-        F[3*i] = Fi.x(); F[3*i + 1] = Fi.y(); F[3*i + 2] = Fi.z();
-    }
-    timers_.stop("forces");
-    tMap_ += MPI_Wtime() - t0;
-
-    t0 = MPI_Wtime();
-    timers_.start("setForces");
-    if (Pstream::parRun())
-    {
-        MPI_Allreduce
-        (
-            MPI_IN_PLACE, F.data(), int(F.size()), MPI_DOUBLE, MPI_SUM,
-            MPI_COMM_WORLD
-        );
-    }
-    vectorField Fv(parts_.size());
-    forAll(Fv, i) Fv[i] = vector(F[3*i], F[3*i + 1], F[3*i + 2]);
-    dem_->setForces(parts_, Fv);
-    if (record_.valid()) record_->setForces(parts_.tag, Fv);
-    timers_.stop("setForces");
-    tExchange_ += MPI_Wtime() - t0;
+    computeForces(U, p);
+    writeForces();
 }
 
 
@@ -442,9 +479,9 @@ void Foam::cfdDemCoupling::write()
 {
     if (mesh_.time().writeTime())
     {
-        // vibroBed issue 9: LIGGGHTS 3.8 aborts write_restart of a domain
-        // without atoms with an unrelated message ("Atom types must start
-        // from 1"); once every particle has left, say so and write the gas only.
+        // LIGGGHTS 3.8 aborts write_restart of a domain without atoms with
+        // an unrelated message ("Atom types must start from 1"); once every
+        // particle has left, say so and write the gas only
         if (parts_.size() == 0 && nLostTotal_ > 0)
         {
             WarningInFunction
@@ -462,10 +499,15 @@ void Foam::cfdDemCoupling::write()
 
 void Foam::cfdDemCoupling::printTimings() const
 {
-    Info<< "CFD-DEM timings [s]: DEM " << tDEM_ << ", exchange "
-        << tExchange_ << ", mapping/forces " << tMap_ << endl;
+    const cfdDem::couplingTimers& t = timers_;
+    Info<< "CFD-DEM timings [s]: DEM " << t.wall("setGravity") + t.wall("DEM")
+        << ", exchange " << t.wall("gather") + t.wall("setForces")
+        << ", mapping/forces "
+        << t.wall("locate") + t.wall("voidFraction") + t.wall("drag")
+         + t.wall("forces")
+        << endl;
     timers_.print(Info, "CFD-DEM timer");
-    const liggghtsBridge& d = dem_();
+    const cfdDem::liggghtsBridge& d = dem_();
     const double other =
         d.loopTime(0) - d.loopTime(1) - d.loopTime(2) - d.loopTime(3)
       - d.loopTime(4);

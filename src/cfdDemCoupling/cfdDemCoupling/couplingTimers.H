@@ -1,25 +1,32 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     couplingTimers.H
-    Purpose:  Named wall-clock and process-CPU accumulators for the parts of
-              a CFD-DEM step (DEM, exchange, mapping, gas solve, output), so
-              the coupling overhead can be split on a shared machine where
-              wall-clock figures alone are noisy.
-    License:  GPL-3.0-or-later
+    vibroBed: named wall-clock and process-CPU timers of the CFD-DEM
+              coupling and its solver (header only)
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::couplingTimers
 
 Description
-    Usage (in the solver or the coupling):
+    Accumulators for the parts of a CFD-DEM step (DEM, each exchanged
+    quantity, gas solve, output), so the coupling overhead can be split on a
+    shared machine where wall-clock figures alone are noisy.  The one timer
+    system of the coupling: cfdDemCoupling times its pieces with it and the
+    solver adds its own sections.  Wall time is CLOCK_MONOTONIC (usable
+    before MPI is initialised), CPU time CLOCK_PROCESS_CPUTIME_ID.
+
+Usage
     \verbatim
         timers.start("pEqn");
         ...
         timers.stop("pEqn");
-        timers.print(Info);   // one line per section: wall, CPU, calls
+        timers.print(Info, "CFD-DEM timer");  // per section: wall, CPU, calls
     \endverbatim
     Sections print in the order they were first started.
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_couplingTimers_H
-#define vibroBed_couplingTimers_H
+#ifndef vibroBed_cfdDem_couplingTimers_H
+#define vibroBed_cfdDem_couplingTimers_H
 
 #include "word.H"
 #include "DynamicList.H"
@@ -27,6 +34,8 @@ Description
 #include <ctime>
 
 namespace Foam
+{
+namespace cfdDem
 {
 
 class couplingTimers
@@ -123,6 +132,9 @@ public:
     }
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif
+
+// ************************************************************************* //

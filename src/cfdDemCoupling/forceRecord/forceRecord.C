@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     forceRecord.C
-    Purpose:  Implementation of the per-interval force record.
-    License:  GPL-3.0-or-later
+    vibroBed: per-interval force record of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "forceRecord.H"
@@ -12,7 +10,7 @@
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * //
 
-Foam::forceRecord::forceRecord
+Foam::cfdDem::forceRecord::forceRecord
 (
     const fileName& dir,
     const label couplingInterval,
@@ -44,7 +42,7 @@ Foam::forceRecord::forceRecord
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * //
 
-void Foam::forceRecord::setForces(const labelList& tags, const vectorField& F)
+void Foam::cfdDem::forceRecord::setForces(const labelList& tags, const vectorField& F)
 {
     // only the master writes; every rank holds the full list after the
     // force reduction
@@ -54,7 +52,7 @@ void Foam::forceRecord::setForces(const labelList& tags, const vectorField& F)
 }
 
 
-void Foam::forceRecord::write(const vector& g)
+void Foam::cfdDem::forceRecord::write(const vector& g)
 {
     if (!Pstream::master()) return;
 

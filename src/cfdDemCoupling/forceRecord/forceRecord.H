@@ -1,11 +1,10 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     forceRecord.H
-    Purpose:  Record, per coupling interval, the gravity and the per-particle
-              fluid forces the coupled run hands to LIGGGHTS, in files that a
-              plain LIGGGHTS input reads back (atomfile- and file-style
-              variables), so the DEM side can be replayed without the gas.
-    License:  GPL-3.0-or-later
+    vibroBed: per-interval record of the gravity and fluid forces the
+              CFD-DEM coupling hands to LIGGGHTS, for a LIGGGHTS-only replay
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::forceRecord
 
 Description
     Written by the master rank into <case>/forceRecord/ (truncated when the
@@ -33,10 +32,14 @@ Usage
     \verbatim
     recordForces    on;     // default off
     \endverbatim
+
+SourceFiles
+    forceRecord.C
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_forceRecord_H
-#define vibroBed_forceRecord_H
+#ifndef vibroBed_cfdDem_forceRecord_H
+#define vibroBed_cfdDem_forceRecord_H
 
 #include "OFstream.H"
 #include "PtrList.H"
@@ -44,6 +47,8 @@ Usage
 #include "labelList.H"
 
 namespace Foam
+{
+namespace cfdDem
 {
 
 class forceRecord
@@ -81,6 +86,7 @@ public:
         void write(const vector& g);
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif

@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     liggghtsBridge.C
-    Purpose:  Implementation of the in-process LIGGGHTS bridge.
-    License:  GPL-3.0-or-later
+    vibroBed: in-process LIGGGHTS bridge of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include <mpi.h>
@@ -31,7 +29,7 @@
 
 // * * * * * * * * * * * * * * * Private Functions * * * * * * * * * * * * //
 
-void Foam::liggghtsBridge::findDragFix()
+void Foam::cfdDem::liggghtsBridge::findDragFix()
 {
     LAMMPS_NS::Fix* f = lmp_->modify->find_fix_property
     (
@@ -40,7 +38,8 @@ void Foam::liggghtsBridge::findDragFix()
     if (!f)
     {
         FatalErrorInFunction
-            << "The LIGGGHTS script declares no per-atom property 'dragforce'."
+            << "The LIGGGHTS script declares no per-atom property"
+            << " 'dragforce'."
             << nl << "Add to it:" << nl
             << "    fix cfd  all couple/cfd couple_every 1 mpi" << nl
             << "    fix cfd2 all couple/cfd/force" << nl
@@ -52,7 +51,7 @@ void Foam::liggghtsBridge::findDragFix()
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * //
 
-Foam::liggghtsBridge::liggghtsBridge
+Foam::cfdDem::liggghtsBridge::liggghtsBridge
 (
     const fileName& caseDir,
     const fileName& script,
@@ -126,7 +125,7 @@ Foam::liggghtsBridge::liggghtsBridge
 
 // * * * * * * * * * * * * * * * * Destructor  * * * * * * * * * * * * * * //
 
-Foam::liggghtsBridge::~liggghtsBridge()
+Foam::cfdDem::liggghtsBridge::~liggghtsBridge()
 {
     delete lmp_;
     if (ownsMPI_)
@@ -140,13 +139,13 @@ Foam::liggghtsBridge::~liggghtsBridge()
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * //
 
-void Foam::liggghtsBridge::command(const std::string& cmd)
+void Foam::cfdDem::liggghtsBridge::command(const std::string& cmd)
 {
     lmp_->input->one(cmd.c_str());
 }
 
 
-void Foam::liggghtsBridge::run(const label nSteps)
+void Foam::cfdDem::liggghtsBridge::run(const label nSteps)
 {
     // "pre no" keeps the forces of the previous step; the first interval
     // recomputes them, as the step-0 forces of run 0 had no gravity or drag
@@ -169,7 +168,7 @@ void Foam::liggghtsBridge::run(const label nSteps)
 }
 
 
-Foam::label Foam::liggghtsBridge::neighbourPairs() const
+Foam::label Foam::cfdDem::liggghtsBridge::neighbourPairs() const
 {
     long n = 0;
     const LAMMPS_NS::Neighbor& nb = *lmp_->neighbor;
@@ -183,19 +182,19 @@ Foam::label Foam::liggghtsBridge::neighbourPairs() const
 }
 
 
-Foam::scalar Foam::liggghtsBridge::timeStep() const
+Foam::scalar Foam::cfdDem::liggghtsBridge::timeStep() const
 {
     return lmp_->update->dt;
 }
 
 
-Foam::label Foam::liggghtsBridge::timeStepIndex() const
+Foam::label Foam::cfdDem::liggghtsBridge::timeStepIndex() const
 {
     return label(lmp_->update->ntimestep);
 }
 
 
-Foam::FixedList<Foam::scalar, 4> Foam::liggghtsBridge::gravityWords
+Foam::FixedList<Foam::scalar, 4> Foam::cfdDem::liggghtsBridge::gravityWords
 (
     const vector& g
 )
@@ -206,7 +205,7 @@ Foam::FixedList<Foam::scalar, 4> Foam::liggghtsBridge::gravityWords
 }
 
 
-void Foam::liggghtsBridge::setGravity(const vector& g)
+void Foam::cfdDem::liggghtsBridge::setGravity(const vector& g)
 {
     const FixedList<scalar, 4> w = gravityWords(g);
     const char* names[4] =
@@ -222,7 +221,7 @@ void Foam::liggghtsBridge::setGravity(const vector& g)
 }
 
 
-Foam::label Foam::liggghtsBridge::gather(particleSet& parts)
+Foam::label Foam::cfdDem::liggghtsBridge::gather(particleSet& parts)
 {
     LAMMPS_NS::Atom& atom = *lmp_->atom;
     const int nLocal = atom.nlocal;
@@ -246,7 +245,10 @@ Foam::label Foam::liggghtsBridge::gather(particleSet& parts)
     MPI_Comm_rank(MPI_COMM_WORLD, &myRank);
 
     std::vector<int> counts(nProcs), displs(nProcs);
-    MPI_Allgather(&nLocal, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    MPI_Allgather
+    (
+        &nLocal, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD
+    );
     int nTotal = 0;
     for (int p = 0; p < nProcs; ++p)
     {
@@ -300,7 +302,7 @@ Foam::label Foam::liggghtsBridge::gather(particleSet& parts)
 }
 
 
-void Foam::liggghtsBridge::setForces
+void Foam::cfdDem::liggghtsBridge::setForces
 (
     const particleSet& parts,
     const vectorField& F
@@ -324,7 +326,7 @@ void Foam::liggghtsBridge::setForces
 }
 
 
-Foam::scalar Foam::liggghtsBridge::youngsModulus() const
+Foam::scalar Foam::cfdDem::liggghtsBridge::youngsModulus() const
 {
     LAMMPS_NS::Fix* f = lmp_->modify->find_fix_property
     (
@@ -335,12 +337,15 @@ Foam::scalar Foam::liggghtsBridge::youngsModulus() const
     LAMMPS_NS::FixPropertyGlobal* g =
         static_cast<LAMMPS_NS::FixPropertyGlobal*>(f);
     scalar Y = -1;
-    for (int i = 0; i < lmp_->atom->ntypes; ++i) Y = max(Y, g->compute_vector(i));
+    for (int i = 0; i < lmp_->atom->ntypes; ++i)
+    {
+        Y = max(Y, g->compute_vector(i));
+    }
     return Y;
 }
 
 
-Foam::scalar Foam::liggghtsBridge::poissonsRatio() const
+Foam::scalar Foam::cfdDem::liggghtsBridge::poissonsRatio() const
 {
     LAMMPS_NS::Fix* f = lmp_->modify->find_fix_property
     (
@@ -351,12 +356,15 @@ Foam::scalar Foam::liggghtsBridge::poissonsRatio() const
     LAMMPS_NS::FixPropertyGlobal* g =
         static_cast<LAMMPS_NS::FixPropertyGlobal*>(f);
     scalar nu = -1;
-    for (int i = 0; i < lmp_->atom->ntypes; ++i) nu = max(nu, g->compute_vector(i));
+    for (int i = 0; i < lmp_->atom->ntypes; ++i)
+    {
+        nu = max(nu, g->compute_vector(i));
+    }
     return nu;
 }
 
 
-void Foam::liggghtsBridge::writeRestart(const fileName& file)
+void Foam::cfdDem::liggghtsBridge::writeRestart(const fileName& file)
 {
     command("write_restart " + std::string(file));
 }

@@ -1,32 +1,49 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     liggghtsBridge.H
-    Purpose:  In-process LIGGGHTS 3.8 instance on the same MPI ranks as the
-              gas solver: runs the user's input script, advances the DEM by a
-              number of steps, gathers particle state and hands fluid forces
-              to the per-atom property "dragforce" that LIGGGHTS'
-              fix couple/cfd/force adds to the particles.
-    License:  GPL-3.0-or-later
+    vibroBed: in-process LIGGGHTS 3.8 instance of the CFD-DEM coupling, on
+              the same MPI ranks as the gas solver
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::liggghtsBridge
 
 Description
-    The user's script is a normal LIGGGHTS input (box, materials, walls,
-    insertion, integrator) that also declares
+    Runs the user's LIGGGHTS input script, advances the DEM by a number of
+    steps, gathers the particle state and hands the fluid forces to the
+    per-atom property "dragforce" that LIGGGHTS' fix couple/cfd/force adds
+    to the particles.
+
+    The script is a normal LIGGGHTS input (box, materials, walls, insertion,
+    integrator) that also declares
 
         fix cfd  all couple/cfd couple_every <n> mpi
         fix cfd2 all couple/cfd/force
 
-    and contains no 'run'.  The bridge adds the container-frame gravity itself
-    (fix vibroBedGravity, driven by equal-style variables updated every
-    coupling step), so the script must not declare fix gravity.
+    and contains no 'run'.  The bridge adds the container-frame gravity
+    itself (fix vibroBedGravity, driven by equal-style variables updated
+    every coupling step), so the script must not declare fix gravity.
 
     Exchange: each rank's local atoms are gathered to all ranks with one
-    MPI_Allgatherv (9 doubles per particle); forces come back with one
-    MPI_Allreduce of 3 doubles per particle.  See docs/models/cfdDemCoupling.md
-    for the measured cost.
+    MPI_Allgatherv (9 doubles per particle).  This is the only class of the
+    coupling that calls MPI directly: LIGGGHTS is given MPI_COMM_WORLD;
+    everything else reduces through OpenFOAM's Pstream.  See
+    docs/models/cfdDemCoupling.md for the measured cost.
+
+Usage
+    constant/couplingProperties (read by cfdDemCoupling):
+    \verbatim
+    liggghtsInput           "in.liggghts";          // relative to the case
+    liggghtsRestartInput    "in.liggghts.restart";  // when startTime > 0
+    \endverbatim
+    The script may use ${vibroBed_case} (the case folder) and, on restart,
+    ${vibroBed_restartFile}.
+
+SourceFiles
+    liggghtsBridge.C
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_liggghtsBridge_H
-#define vibroBed_liggghtsBridge_H
+#ifndef vibroBed_cfdDem_liggghtsBridge_H
+#define vibroBed_cfdDem_liggghtsBridge_H
 
 #include "particleSet.H"
 #include "fileName.H"
@@ -38,6 +55,8 @@ Description
 namespace LAMMPS_NS { class LAMMPS; }
 
 namespace Foam
+{
+namespace cfdDem
 {
 
 class liggghtsBridge
@@ -145,6 +164,9 @@ public:
         void writeRestart(const fileName& file);
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif
+
+// ************************************************************************* //

@@ -1,14 +1,19 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     particleSet.H
-    Purpose:  The particle data one coupling step works on: every particle of
-              the DEM run (gathered from all ranks), plus which slice of it
-              this rank's LIGGGHTS owns.
-    License:  GPL-3.0-or-later
+    vibroBed: the particle data one CFD-DEM coupling step works on
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::particleSet
+
+Description
+    Every particle (parcel) of the DEM run, gathered from all ranks in the
+    same order on every rank, plus which slice of it this rank's LIGGGHTS
+    owns.  Filled by liggghtsBridge::gather.
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_particleSet_H
-#define vibroBed_particleSet_H
+#ifndef vibroBed_cfdDem_particleSet_H
+#define vibroBed_cfdDem_particleSet_H
 
 #include "pointField.H"
 #include "vectorField.H"
@@ -18,8 +23,9 @@
 
 namespace Foam
 {
+namespace cfdDem
+{
 
-//- Particle state gathered from the DEM side (global, same order on all ranks)
 struct particleSet
 {
     //- Positions [m]
@@ -41,7 +47,10 @@ struct particleSet
     label localStart = 0;
     label localSize = 0;
 
-    label size() const { return x.size(); }
+    label size() const
+    {
+        return x.size();
+    }
 
     //- Parcel volume [m^3]
     scalar volume(const label i) const
@@ -50,6 +59,9 @@ struct particleSet
     }
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif
+
+// ************************************************************************* //

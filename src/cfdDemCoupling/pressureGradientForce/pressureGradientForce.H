@@ -1,26 +1,36 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     pressureGradientForce.H
-    Purpose:  Pressure-gradient (buoyancy) force on a particle,
-              F_p = -V_p grad(p), p the full gas pressure [Pa].
-    License:  GPL-3.0-or-later
+    vibroBed: pressure-gradient (buoyancy) force on a particle of the
+              CFD-DEM coupling
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::pressureGradientForce
 
 Description
-    With the gas momentum written as -eps grad(p) ("set I"), the pressure
+        F_p = -V_p grad(p)
+
+    with p the full gas pressure [Pa].  With the gas momentum written with
+    -eps grad(p) (model A, "set I" of Zhou et al. 2010) the pressure
     gradient acts on the particles through this force; in hydrostatic gas
     it is the Archimedes buoyancy -V_p rho_g g_eff, and in a bed carried by
     the gas it is the larger part of the support.  Evaluated with the cell
     value of grad(p) of the cell holding the particle centre.
 
+    Reference:
+        Zhou, Z. Y., Kuang, S. B., Chu, K. W., Yu, A. B. (2010). Discrete
+        particle simulation of particle-fluid flow: model formulations and
+        their applicability. J. Fluid Mech. 661, 482-510.
+
 Usage
-    In constant/couplingProperties:
+    constant/couplingProperties:
     \verbatim
-    pressureGradientForce   on;     // on | off
+    pressureGradientForce   on;     // on | off, default on
     \endverbatim
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_pressureGradientForce_H
-#define vibroBed_pressureGradientForce_H
+#ifndef vibroBed_cfdDem_pressureGradientForce_H
+#define vibroBed_cfdDem_pressureGradientForce_H
 
 #include "dictionary.H"
 #include "vector.H"
@@ -28,27 +38,43 @@ Usage
 
 namespace Foam
 {
+namespace cfdDem
+{
 
 class pressureGradientForce
 {
-    Switch active_;
+    // Private data
+
+        Switch active_;
+
 
 public:
 
-    explicit pressureGradientForce(const dictionary& dict)
-    :
-        active_(dict.getOrDefault<Switch>("pressureGradientForce", true))
-    {}
+    // Constructors
 
-    bool active() const { return active_; }
+        explicit pressureGradientForce(const dictionary& dict)
+        :
+            active_(dict.getOrDefault<Switch>("pressureGradientForce", true))
+        {}
 
-    //- Force [N] on a parcel of volume V [m^3]; gradp in [Pa/m]
-    vector force(const scalar V, const vector& gradp) const
-    {
-        return active_ ? vector(-V*gradp) : vector(Zero);
-    }
+
+    // Member Functions
+
+        bool active() const
+        {
+            return active_;
+        }
+
+        //- Force [N] on a parcel of volume V [m^3]; gradp in [Pa/m]
+        vector force(const scalar V, const vector& gradp) const
+        {
+            return active_ ? vector(-V*gradp) : vector(Zero);
+        }
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif
+
+// ************************************************************************* //

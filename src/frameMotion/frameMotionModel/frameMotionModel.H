@@ -141,4 +141,7 @@ public:
 
 } // End namespace Foam
 
+// The solvers that select a frame motion also log it
+#include "frameMotionLog.H"
+
 #endif

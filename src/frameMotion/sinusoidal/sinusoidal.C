@@ -4,6 +4,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "sinusoidal.H"
+#include "coeffRange.H"
 #include "mathematicalConstants.H"
 #include "addToRunTimeSelectionTable.H"
 
@@ -24,31 +25,24 @@ Foam::frameMotionModels::sinusoidal::sinusoidal
 )
 :
     frameMotionModel(typeName, dict, runTime),
-    amplitude_(coeffs_.get<scalar>("amplitude")),
-    frequency_(coeffs_.get<scalar>("frequency")),
+    amplitude_
+    (
+        readCheckedCoeff<scalar>(coeffs_, "amplitude", coeffRange::atLeast(0))
+    ),
+    frequency_
+    (
+        readCheckedCoeff<scalar>(coeffs_, "frequency", coeffRange::above(0))
+    ),
     phase_(coeffs_.getOrDefault<scalar>("phase", 0)),
     startTime_(coeffs_.getOrDefault<scalar>("startTime", 0)),
-    rampPeriods_(coeffs_.getOrDefault<scalar>("rampPeriods", 0))
+    rampPeriods_
+    (
+        readCheckedCoeff<scalar>
+        (
+            coeffs_, "rampPeriods", coeffRange::atLeast(0), 0
+        )
+    )
 {
-    if (amplitude_ < 0)
-    {
-        FatalIOErrorInFunction(coeffs_)
-            << "Entry amplitude must be >= 0, got " << amplitude_
-            << exit(FatalIOError);
-    }
-    if (frequency_ <= 0)
-    {
-        FatalIOErrorInFunction(coeffs_)
-            << "Entry frequency must be > 0, got " << frequency_
-            << exit(FatalIOError);
-    }
-    if (rampPeriods_ < 0)
-    {
-        FatalIOErrorInFunction(coeffs_)
-            << "Entry rampPeriods must be >= 0, got " << rampPeriods_
-            << exit(FatalIOError);
-    }
-
     readDirection();
 
     const scalar w = constant::mathematical::twoPi*frequency_;

@@ -8,8 +8,9 @@ Class
 Description
     Harmonic translation along e_v, switched on at t0 and optionally ramped:
 
-        x(t) = A r(t) sin(w (t - t0) + phi) e_v,   w = 2 pi f,  t >= t0
-        r(t) = min(1, (t - t0)/(N_ramp T)),        T = 1/f     (r = 1 if N_ramp = 0)
+        x(t) = A r(t) sin(w (t - t0) + phi) e_v,  w = 2 pi f,  t >= t0
+        r(t) = min(1, (t - t0)/(N_ramp T)),       T = 1/f
+                                                  (r = 1 if N_ramp = 0)
 
     and x = 0 before t0.  Velocity and acceleration are the exact time
     derivatives of x (including the ramp term).  Without ramp

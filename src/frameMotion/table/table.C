@@ -196,7 +196,8 @@ Foam::label Foam::frameMotionModels::table::locate
         if (outOfBounds_ == "repeat")
         {
             const scalar span = t_.last() - t_.first();
-            t = t_.first() + (t - t_.first()) - span*std::floor((t - t_.first())/span);
+            const scalar tau = t - t_.first();
+            t = t_.first() + tau - span*std::floor(tau/span);
         }
         else if (outOfBounds_ == "error")
         {

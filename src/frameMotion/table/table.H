@@ -30,12 +30,12 @@ Usage
     frameMotion     table;
     tableCoeffs
     {
-        quantity        displacement;               // displacement | acceleration
+        quantity        displacement;       // displacement | acceleration
         file            "<constant>/shaker.dat";    // columns: t value
-        direction       (0 1 0);                    // optional, default -g/|g|
-        scale           1;                          // optional factor on value
-        outOfBounds     clamp;                      // optional clamp|repeat|error
-        initialVelocity 0;                          // optional, acceleration only
+        direction       (0 1 0);            // optional, default -g/|g|
+        scale           1;                  // optional factor on value
+        outOfBounds     clamp;              // optional clamp|repeat|error
+        initialVelocity 0;                  // optional, acceleration only
     }
     \endverbatim
 

@@ -10,6 +10,7 @@
 #include "surfaceInterpolate.H"
 #include "unitConversion.H"
 #include "mathematicalConstants.H"
+#include "coeffRange.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
 
@@ -32,19 +33,19 @@ readChecked
     const scalar deflt
 )
 {
-    const scalar value =
-        required ? dict.get<scalar>(key) : dict.getOrDefault<scalar>(key, deflt);
+    // the shared vibroBed coefficient reader (src/include/coeffRange.H);
+    // an upper bound of VGREAT means none
+    const coeffRange range
+    (
+        upper < VGREAT
+      ? coeffRange::between(lower, upper)
+      : coeffRange::above(lower)
+    );
 
-    if (!(value > lower) || !(value < upper))
-    {
-        FatalIOErrorInFunction(dict)
-            << "Entry '" << key << "' = " << value << " in dictionary "
-            << dict.name() << " is out of range: it must satisfy "
-            << lower << " < " << key << " < " << upper << nl
-            << exit(FatalIOError);
-    }
-
-    return value;
+    return
+        required
+      ? readCheckedCoeff<scalar>(dict, key, range)
+      : readCheckedCoeff<scalar>(dict, key, range, deflt);
 }
 
 

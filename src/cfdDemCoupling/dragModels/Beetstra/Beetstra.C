@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     Beetstra.C
-    Purpose:  Beetstra, van der Hoef and Kuipers (2007) drag from lattice-Boltzmann data.
-    License:  GPL-3.0-or-later
+    vibroBed: Beetstra-van der Hoef-Kuipers drag law of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "Beetstra.H"
@@ -11,21 +9,27 @@
 
 namespace Foam
 {
+namespace cfdDem
+{
 namespace dragModels
 {
     defineTypeNameAndDebug(Beetstra, 0);
     addToRunTimeSelectionTable(dragModel, Beetstra, dictionary);
 }
 }
+}
 
 
-Foam::dragModels::Beetstra::Beetstra(const dictionary& dict)
+Foam::cfdDem::dragModels::Beetstra::Beetstra
+(
+    const dictionary& dict
+)
 :
     dragModel(dict)
 {}
 
 
-Foam::scalar Foam::dragModels::Beetstra::coeff
+Foam::scalar Foam::cfdDem::dragModels::Beetstra::coeff
 (
     const scalar eps,
     const scalar d,

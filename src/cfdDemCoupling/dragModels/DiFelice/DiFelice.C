@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     DiFelice.C
-    Purpose:  Di Felice (1994) drag with the voidage function eps^-chi.
-    License:  GPL-3.0-or-later
+    vibroBed: Di Felice drag law of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "DiFelice.H"
@@ -11,21 +9,27 @@
 
 namespace Foam
 {
+namespace cfdDem
+{
 namespace dragModels
 {
     defineTypeNameAndDebug(DiFelice, 0);
     addToRunTimeSelectionTable(dragModel, DiFelice, dictionary);
 }
 }
+}
 
 
-Foam::dragModels::DiFelice::DiFelice(const dictionary& dict)
+Foam::cfdDem::dragModels::DiFelice::DiFelice
+(
+    const dictionary& dict
+)
 :
     dragModel(dict)
 {}
 
 
-Foam::scalar Foam::dragModels::DiFelice::coeff
+Foam::scalar Foam::cfdDem::dragModels::DiFelice::coeff
 (
     const scalar eps,
     const scalar d,

@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     GidaspowErgunWenYu.C
-    Purpose:  Gidaspow drag: Ergun below eps = 0.8, Wen-Yu above.
-    License:  GPL-3.0-or-later
+    vibroBed: Gidaspow (Ergun / Wen-Yu) drag law of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "GidaspowErgunWenYu.H"
@@ -11,21 +9,27 @@
 
 namespace Foam
 {
+namespace cfdDem
+{
 namespace dragModels
 {
     defineTypeNameAndDebug(GidaspowErgunWenYu, 0);
     addToRunTimeSelectionTable(dragModel, GidaspowErgunWenYu, dictionary);
 }
 }
+}
 
 
-Foam::dragModels::GidaspowErgunWenYu::GidaspowErgunWenYu(const dictionary& dict)
+Foam::cfdDem::dragModels::GidaspowErgunWenYu::GidaspowErgunWenYu
+(
+    const dictionary& dict
+)
 :
     dragModel(dict)
 {}
 
 
-Foam::scalar Foam::dragModels::GidaspowErgunWenYu::coeff
+Foam::scalar Foam::cfdDem::dragModels::GidaspowErgunWenYu::coeff
 (
     const scalar eps,
     const scalar d,

@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     dragModel.C
-    Purpose:  Base class of the CFD-DEM drag laws: selection.
-    License:  GPL-3.0-or-later
+    vibroBed: base class of the CFD-DEM drag laws
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "dragModel.H"
@@ -11,12 +9,18 @@
 
 namespace Foam
 {
+namespace cfdDem
+{
     defineTypeNameAndDebug(dragModel, 0);
     defineRunTimeSelectionTable(dragModel, dictionary);
 }
+}
 
 
-Foam::autoPtr<Foam::dragModel> Foam::dragModel::New(const dictionary& dict)
+Foam::autoPtr<Foam::cfdDem::dragModel> Foam::cfdDem::dragModel::New
+(
+    const dictionary& dict
+)
 {
     const word modelType(dict.get<word>("dragModel"));
 
@@ -36,7 +40,7 @@ Foam::autoPtr<Foam::dragModel> Foam::dragModel::New(const dictionary& dict)
 }
 
 
-Foam::scalar Foam::dragModel::beta
+Foam::scalar Foam::cfdDem::dragModel::beta
 (
     const scalar eps,
     const scalar d,

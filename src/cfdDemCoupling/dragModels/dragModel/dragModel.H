@@ -1,25 +1,37 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     dragModel.H
-    Purpose:  Run-time-selectable gas-particle drag law for the CFD-DEM
-              coupling.
-    License:  GPL-3.0-or-later
+    vibroBed: run-time-selectable gas-particle drag law of the CFD-DEM
+              coupling
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::dragModel
 
 Description
     A drag law returns the per-particle coefficient C [kg/s] of one physical
-    particle of diameter d in gas of void fraction eps: F_drag = C (U - u_p),
-    with U the interstitial gas velocity, Re = eps rho_g |U - u_p| d / mu_g.
-    The mixture exchange coefficient is beta = C (1 - eps)/V_p.
+    particle of diameter d in gas of void fraction eps:
+
+        F_drag = C (U - u_p),   Re = eps rho_g |U - u_p| d/mu_g
+
+    with U the interstitial gas velocity.  The mixture exchange coefficient
+    is beta = C (1 - eps)/V_p.
+
+    The family lives in namespace Foam::cfdDem, so that this library and
+    twoPhaseEulerFoam's interfacial models (Foam::dragModel,
+    Foam::dragModels::...) can be loaded into one process.
 
 Usage
-    In constant/couplingProperties:
+    constant/couplingProperties:
     \verbatim
     dragModel   GidaspowErgunWenYu;     // | DiFelice | Beetstra
     \endverbatim
+
+SourceFiles
+    dragModel.C
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_dragModel_H
-#define vibroBed_dragModel_H
+#ifndef vibroBed_cfdDem_dragModel_H
+#define vibroBed_cfdDem_dragModel_H
 
 #include "dictionary.H"
 #include "runTimeSelectionTables.H"
@@ -28,15 +40,20 @@ Usage
 
 namespace Foam
 {
+namespace cfdDem
+{
 
 class dragModel
 {
 protected:
 
+    //- The coupling dictionary
     const dictionary& dict_;
+
 
 public:
 
+    //- Runtime type information
     TypeName("dragModel");
 
     declareRunTimeSelectionTable
@@ -48,35 +65,53 @@ public:
         (dict)
     );
 
-    explicit dragModel(const dictionary& dict) : dict_(dict) {}
 
-    static autoPtr<dragModel> New(const dictionary& dict);
+    // Constructors
 
+        explicit dragModel(const dictionary& dict)
+        :
+            dict_(dict)
+        {}
+
+
+    // Selectors
+
+        //- Select the entry dragModel of dict
+        static autoPtr<dragModel> New(const dictionary& dict);
+
+
+    //- Destructor
     virtual ~dragModel() = default;
 
-    //- Per-particle drag coefficient [kg/s]
-    //  eps void fraction, d particle diameter [m], magUr slip speed [m/s],
-    //  rho gas density [kg/m^3], mu gas dynamic viscosity [Pa s]
-    virtual scalar coeff
-    (
-        const scalar eps,
-        const scalar d,
-        const scalar magUr,
-        const scalar rho,
-        const scalar mu
-    ) const = 0;
 
-    //- Mixture exchange coefficient beta [kg/m^3/s]
-    scalar beta
-    (
-        const scalar eps,
-        const scalar d,
-        const scalar magUr,
-        const scalar rho,
-        const scalar mu
-    ) const;
+    // Member Functions
+
+        //- Per-particle drag coefficient [kg/s]
+        //  eps void fraction, d particle diameter [m], magUr slip speed
+        //  [m/s], rho gas density [kg/m^3], mu gas dynamic viscosity [Pa s]
+        virtual scalar coeff
+        (
+            const scalar eps,
+            const scalar d,
+            const scalar magUr,
+            const scalar rho,
+            const scalar mu
+        ) const = 0;
+
+        //- Mixture exchange coefficient beta [kg/m^3/s]
+        scalar beta
+        (
+            const scalar eps,
+            const scalar d,
+            const scalar magUr,
+            const scalar rho,
+            const scalar mu
+        ) const;
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif
+
+// ************************************************************************* //

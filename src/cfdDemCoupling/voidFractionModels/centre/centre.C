@@ -1,8 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     centre.C
-    Purpose:  Cell-centre void-fraction model.
-    License:  GPL-3.0-or-later
+    vibroBed: cell-centre void-fraction model of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "centre.H"
@@ -10,15 +8,18 @@
 
 namespace Foam
 {
+namespace cfdDem
+{
 namespace voidFractionModels
 {
     defineTypeNameAndDebug(centre, 0);
     addToRunTimeSelectionTable(voidFractionModel, centre, dictionary);
 }
 }
+}
 
 
-Foam::voidFractionModels::centre::centre
+Foam::cfdDem::voidFractionModels::centre::centre
 (
     const dictionary& dict,
     const fvMesh& mesh
@@ -28,7 +29,7 @@ Foam::voidFractionModels::centre::centre
 {}
 
 
-Foam::scalar Foam::voidFractionModels::centre::addSolidVolume
+Foam::scalar Foam::cfdDem::voidFractionModels::centre::addSolidVolume
 (
     const particleSet& parts,
     const labelList& centreCell,

@@ -1,17 +1,17 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     divided.C
-    Purpose:  Volume-divided (sub-point) void-fraction model.
-    License:  GPL-3.0-or-later
+    vibroBed: volume-divided void-fraction model of the CFD-DEM coupling
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "divided.H"
 #include "addToRunTimeSelectionTable.H"
 #include "volFields.H"
 #include "Pstream.H"
-#include <mpi.h>
+#include "coeffRange.H"
 
 namespace Foam
+{
+namespace cfdDem
 {
 namespace voidFractionModels
 {
@@ -19,35 +19,34 @@ namespace voidFractionModels
     addToRunTimeSelectionTable(voidFractionModel, divided, dictionary);
 }
 }
+}
 
 
-Foam::voidFractionModels::divided::divided
+Foam::cfdDem::voidFractionModels::divided::divided
 (
     const dictionary& dict,
     const fvMesh& mesh
 )
 :
     voidFractionModel(dict, mesh),
-    subPointRadius_(0.75),
-    smoothingPasses_(0),
+    subPointRadius_
+    (
+        readCheckedCoeff<scalar>
+        (
+            dict.optionalSubDict(typeName + "Coeffs"), "subPointRadius",
+            coeffRange::aboveAtMost(0, 1), 0.75
+        )
+    ),
+    smoothingPasses_
+    (
+        readCheckedCoeff<label>
+        (
+            dict.optionalSubDict(typeName + "Coeffs"), "smoothingPasses",
+            coeffRange::atLeast(0), 0
+        )
+    ),
     offsets_()
 {
-    const dictionary& coeffs = dict.optionalSubDict(typeName + "Coeffs");
-    subPointRadius_ = coeffs.getOrDefault<scalar>("subPointRadius", 0.75);
-    smoothingPasses_ = coeffs.getOrDefault<label>("smoothingPasses", 0);
-    if (subPointRadius_ <= 0 || subPointRadius_ > 1)
-    {
-        FatalIOErrorInFunction(coeffs)
-            << "subPointRadius = " << subPointRadius_
-            << " must lie in (0, 1]" << exit(FatalIOError);
-    }
-    if (smoothingPasses_ < 0)
-    {
-        FatalIOErrorInFunction(coeffs)
-            << "smoothingPasses = " << smoothingPasses_ << " must be >= 0"
-            << exit(FatalIOError);
-    }
-
     offsets_.append(Zero);
     for (direction c = 0; c < 3; ++c)
     {
@@ -67,7 +66,10 @@ Foam::voidFractionModels::divided::divided
 }
 
 
-void Foam::voidFractionModels::divided::smooth(scalarField& solidVolume) const
+void Foam::cfdDem::voidFractionModels::divided::smooth
+(
+    scalarField& solidVolume
+) const
 {
     const labelUList& own = mesh_.owner();
     const labelUList& nei = mesh_.neighbour();
@@ -133,7 +135,7 @@ void Foam::voidFractionModels::divided::smooth(scalarField& solidVolume) const
 }
 
 
-Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
+Foam::scalar Foam::cfdDem::voidFractionModels::divided::addSolidVolume
 (
     const particleSet& parts,
     const labelList& centreCell,
@@ -147,7 +149,7 @@ Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
     labelList& cells = subCells_;
     cells.setSize(n*nSub);
     cells = -1;
-    List<int>& found = found_;
+    labelList& found = found_;
     found.setSize(n);
     found = 0;
     for (label i = 0; i < n; ++i)
@@ -182,14 +184,8 @@ Foam::scalar Foam::voidFractionModels::divided::addSolidVolume
     }
 
     // total found over all ranks
-    if (Pstream::parRun())
-    {
-        MPI_Allreduce
-        (
-            MPI_IN_PLACE, found.data(), int(n), MPI_INT, MPI_SUM,
-            MPI_COMM_WORLD
-        );
-    }
+    Pstream::listCombineGather(found, plusEqOp<label>());
+    Pstream::listCombineScatter(found);
 
     // pass 2: equal shares of the found sub-points
     scalar mapped = 0;

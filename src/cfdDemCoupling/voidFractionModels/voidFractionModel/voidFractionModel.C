@@ -1,21 +1,22 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     voidFractionModel.C
-    Purpose:  Base class of the void-fraction models: selection and the
-              particle-to-cell search.
-    License:  GPL-3.0-or-later
+    vibroBed: base class of the CFD-DEM void-fraction models: selection and
+              the particle-to-cell search
+    License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 
 #include "voidFractionModel.H"
 
 namespace Foam
 {
+namespace cfdDem
+{
     defineTypeNameAndDebug(voidFractionModel, 0);
     defineRunTimeSelectionTable(voidFractionModel, dictionary);
 }
+}
 
 
-Foam::voidFractionModel::voidFractionModel
+Foam::cfdDem::voidFractionModel::voidFractionModel
 (
     const dictionary& dict,
     const fvMesh& mesh
@@ -85,7 +86,8 @@ Foam::voidFractionModel::voidFractionModel
 }
 
 
-Foam::autoPtr<Foam::voidFractionModel> Foam::voidFractionModel::New
+Foam::autoPtr<Foam::cfdDem::voidFractionModel>
+Foam::cfdDem::voidFractionModel::New
 (
     const dictionary& dict,
     const fvMesh& mesh
@@ -109,7 +111,7 @@ Foam::autoPtr<Foam::voidFractionModel> Foam::voidFractionModel::New
 }
 
 
-Foam::label Foam::voidFractionModel::locate
+Foam::label Foam::cfdDem::voidFractionModel::locate
 (
     const point& p,
     const label hint
@@ -139,7 +141,7 @@ Foam::label Foam::voidFractionModel::locate
 }
 
 
-void Foam::voidFractionModel::locateCentres
+void Foam::cfdDem::voidFractionModel::locateCentres
 (
     const particleSet& parts,
     labelList& cells

@@ -1,28 +1,41 @@
 /*---------------------------------------------------------------------------*\
-    vibroBed -- CFD-DEM coupling
-    File:     voidFractionModel.H
-    Purpose:  Run-time-selectable mapping of particle volume to gas cells
-              (the void fraction epsilon = 1 - solid volume / cell volume).
-    License:  GPL-3.0-or-later
+    vibroBed: run-time-selectable mapping of the particle volume to the gas
+              cells of the CFD-DEM coupling
+    License: GPL-3.0-or-later
+-------------------------------------------------------------------------------
+Class
+    Foam::cfdDem::voidFractionModel
 
 Description
-    Base class.  A model adds every particle's volume to the cells of this
-    rank's mesh part; the coupling turns the sum into the void fraction.
+    Base class of the void-fraction models.  A model adds every particle's
+    volume to the cells of this rank's mesh part; the coupling turns the
+    sum into the void fraction
+
+        eps_c = 1 - V_s,c/V_c
+
+    The base class also finds the cell holding a point: per cell the face
+    planes (outward unit normal and offset) and the cells sharing a face or
+    a point with it are built once (the mesh is static); a point is tried in
+    its hint cell, then in those neighbours, then with the mesh octree.
 
 Usage
-    In constant/couplingProperties:
+    constant/couplingProperties:
     \verbatim
     voidFractionModel   divided;    // centre | divided
     dividedCoeffs
     {
-        subPointRadius  0.75;       // sub-point shell radius / particle radius
+        subPointRadius  0.75;       // sub-point shell radius/particle radius
         smoothingPasses 0;          // conservative explicit smoothing passes
     }
     \endverbatim
+
+SourceFiles
+    voidFractionModel.C
+
 \*---------------------------------------------------------------------------*/
 
-#ifndef vibroBed_voidFractionModel_H
-#define vibroBed_voidFractionModel_H
+#ifndef vibroBed_cfdDem_voidFractionModel_H
+#define vibroBed_cfdDem_voidFractionModel_H
 
 #include "fvMesh.H"
 #include "dictionary.H"
@@ -30,9 +43,10 @@ Usage
 #include "runTimeSelectionTables.H"
 #include "autoPtr.H"
 #include "boundBox.H"
-#include "Map.H"
 
 namespace Foam
+{
+namespace cfdDem
 {
 
 class voidFractionModel
@@ -77,6 +91,7 @@ protected:
 
 public:
 
+    //- Runtime type information
     TypeName("voidFractionModel");
 
     declareRunTimeSelectionTable
@@ -98,8 +113,8 @@ public:
 
     virtual ~voidFractionModel() = default;
 
-    //- Cell of each particle centre on this rank (-1 elsewhere);
-    //  oldCell (may be empty) holds hints
+    //- Cell of each particle centre on this rank (-1 elsewhere); the
+    //  cells of the previous call (by particle tag) are the search hints
     void locateCentres
     (
         const particleSet& parts,
@@ -116,6 +131,9 @@ public:
     ) const = 0;
 };
 
+} // End namespace cfdDem
 } // End namespace Foam
 
 #endif
+
+// ************************************************************************* //
