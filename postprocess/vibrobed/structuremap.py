@@ -23,7 +23,9 @@ A sweep folder holds one folder per case (``vibrobed-case sweep``), each with
 ``vibrobed-case.json`` (parameters) and ``analysis/summary.json`` (``vibrobed
 analyse``).  f, A, h0 and the width come from the former, or from the
 summary's recorded parameters (``--param``) for folders not made by the
-generator.
+generator.  The CSV table of a sweep is accepted too (``read_table``): its rows
+give f, A (or Gamma), the generator's f_r* and the flattened summary columns,
+and a row's case folder, when it sits next to the table, is read instead.
 
 License: GPL-3.0-or-later
 """
@@ -64,6 +66,7 @@ class MapPoint:
     bubbles_per_row: float | None
     lambda_H: float | None
     D_b: float | None
+    f_r_star: float | None = None  # Eq. 1 as the sweep table recorded it (when h0 is not known)
 
     @property
     def contrast(self) -> float | None:
@@ -135,6 +138,68 @@ def read_point(case_dir: Path) -> MapPoint:
         lambda_H=_mean(bubbles.get("lambda_H")), D_b=_mean(bubbles.get("D_b")))
 
 
+def _number(text: str | None) -> float | None:
+    if text is None or text.strip() == "":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
+def read_table(table: Path) -> list[MapPoint]:
+    """Map points from the CSV table of ``vibrobed-case sweep``.
+
+    A row whose case folder (next to the table, or in the folder named like the
+    table) holds ``analysis/summary.json`` is read from there (all parameters);
+    otherwise from the row: f = ``vibration.frequency`` (or the analysis'
+    ``parameters.frequency``), A = ``vibration.amplitude`` (or Gamma g/(2 pi f)^2),
+    h0, width and particles if they were varied, the generator's ``f_r_star``,
+    and the flattened summary columns ``correlation.r.2T.mean`` etc.
+    """
+    import csv
+
+    table = Path(table)
+    try:
+        with open(table, newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    except OSError as error:
+        raise VibrobedError(f"cannot read sweep table {table}: {error.strerror}") from None
+    if not rows or "case" not in rows[0]:
+        raise VibrobedError(f"{table} is not a sweep table (no 'case' column)")
+    points = []
+    for row in rows:
+        folder = next((d for d in (table.parent / table.stem / row["case"], table.parent / row["case"])
+                       if (d / "analysis" / SUMMARY_NAME).exists()), None)
+        if folder is not None:
+            points.append(read_point(folder))
+            continue
+        if _number(row.get("correlation.r.2T.mean")) is None:
+            continue  # not analysed (failed or not run)
+
+        def get(*names: str) -> float | None:
+            return next((v for v in (_number(row.get(n)) for n in names) if v is not None), None)
+
+        frequency = get("vibration.frequency", "parameters.frequency")
+        if frequency is None or not frequency > 0:
+            raise VibrobedError(f"{table}: case {row['case']} has no vibration frequency")
+        amplitude = get("vibration.amplitude")
+        gamma = get("Gamma")
+        if amplitude is None and gamma is not None:
+            amplitude = gamma * theory.GRAVITY / (2.0 * math.pi * frequency) ** 2
+        eps = get("particles.epsilon_s", "parameters.eps_s")
+        points.append(MapPoint(
+            case=row["case"], path=table, frequency=frequency, amplitude=amplitude, h0=get("bed.h0"),
+            width=get("bed.width"), d_p=get("particles.d_p"), rho_p=get("particles.rho_p"),
+            eps_s=theory.EPS_S_MEASURED if eps is None else eps, r_2T=get("correlation.r.2T.mean"),
+            r_1T=get("correlation.r.1T.mean"), bubbles_per_row=get("bubbles.bubbles_per_row.mean"),
+            lambda_H=get("bubbles.lambda_H.mean"), D_b=get("bubbles.D_b.mean"), f_r_star=get("f_r_star")))
+    if not points:
+        raise VibrobedError(f"{table}: no analysed case")
+    return points
+
+
 def case_folders(paths: list[Path]) -> list[Path]:
     """Case folders (with analysis/summary.json) among ``paths`` and their sub-folders, sorted."""
     found: list[Path] = []
@@ -152,14 +217,19 @@ def case_folders(paths: list[Path]) -> list[Path]:
 
 
 def model_lines(points: list[MapPoint], d_b: float | None = None) -> list[dict]:
-    """f_r* (Eq. 1, h0) and f_r,c* (Eq. 2, h_1,c*) for each distinct bed and particle set of the points."""
+    """f_r* (Eq. 1, h0) and f_r,c* (Eq. 2, h_1,c*) for each distinct bed and particle set of the points.
+
+    D_b: ``d_b``, else the Table 1 row of the particles, else the mean measured D_b of the runs.
+    Without h0 (a sweep table that did not vary it) f_r* is the table's recorded value.
+    """
     from .design import table1_bubble_diameter
 
+    measured = [p.D_b for p in points if p.D_b is not None]
     lines, seen = [], set()
     for p in points:
-        if p.h0 is None:
+        if p.h0 is None and p.f_r_star is None:
             continue
-        key = (p.h0, p.d_p, p.rho_p, p.eps_s)
+        key = (p.h0, p.f_r_star if p.h0 is None else None, p.d_p, p.rho_p, p.eps_s)
         if key in seen:
             continue
         seen.add(key)
@@ -167,9 +237,13 @@ def model_lines(points: list[MapPoint], d_b: float | None = None) -> list[dict]:
             diameter, basis = d_b, "--db"
         elif p.d_p is not None and p.rho_p is not None:
             diameter, basis = table1_bubble_diameter(p.d_p, p.rho_p)
+        elif measured:
+            diameter, basis = float(np.mean(measured)), f"mean measured D_b of the {len(measured)} runs"
         else:
             diameter, basis = None, ""
-        entry = {"h0": p.h0, "eps_s": p.eps_s, "f_r_star": float(theory.resonant_frequency(p.h0, p.eps_s)),
+        f_r = float(theory.resonant_frequency(p.h0, p.eps_s)) if p.h0 is not None else p.f_r_star
+        entry = {"h0": p.h0, "eps_s": p.eps_s, "f_r_star": f_r,
+                 "f_r_star_basis": "Eq. 1 with h0" if p.h0 is not None else "the sweep table's f_r_star",
                  "D_b": diameter, "D_b_basis": basis}
         if diameter is not None:
             h1c = float(theory.critical_height(diameter, p.eps_s))
@@ -201,8 +275,8 @@ def draw_map(points: list[MapPoint], lines: list[dict], path: Path, title: str =
     styles = iter(["-", "--", ":", "-."] * 4)
     for line in lines:
         style = next(styles)
-        ax.axvline(line["f_r_star"], color="tab:red", ls=style, lw=1,
-                   label=f"f_r* Eq. 1, h0 = {1000 * line['h0']:g} mm")
+        where = "sweep table" if line["h0"] is None else f"h0 = {1000 * line['h0']:g} mm"
+        ax.axvline(line["f_r_star"], color="tab:red", ls=style, lw=1, label=f"f_r* Eq. 1, {where}")
         if line.get("f_rc_star") is not None:
             ax.axvline(line["f_rc_star"], color="tab:blue", ls=style, lw=1,
                        label=f"f_r,c* Eq. 2, h_1,c* = {1000 * line['h_1c_star']:.0f} mm")
@@ -329,7 +403,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                                    f"{MIN_BUBBLES_PER_ROW:g} bubbles per row) with the resonance model's f_r* and "
                                    "f_r,c* as lines; with --bands also r in horizontal bands of each case's bed "
                                    "window against height (Figs. 2D/4B form).")
-    p.add_argument("sweeps", nargs="+", type=Path, help="sweep folders (or case folders) with <case>/analysis/")
+    p.add_argument("sweeps", nargs="+", type=Path,
+                   help="sweep folders (or case folders) with <case>/analysis/, or sweep tables (.csv)")
     p.add_argument("--output", "-o", type=Path, required=True, help="output folder (map.png, map.json, ...)")
     p.add_argument("--db", type=float, help="bubble diameter [m] for f_r,c* (default: Table 1 row of the particles)")
     p.add_argument("--bands", type=float, metavar="H",
@@ -342,7 +417,11 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def build_map(paths: list[Path], d_b: float | None = None) -> tuple[dict, list[MapPoint]]:
     """The map's JSON content (points, criterion, model lines, best point) and its points."""
-    points = [read_point(case) for case in case_folders(paths)]
+    tables = [Path(p) for p in paths if Path(p).is_file() and Path(p).suffix == ".csv"]
+    folders = [Path(p) for p in paths if Path(p) not in tables]
+    points = [read_point(case) for case in case_folders(folders)] if folders else []
+    for table in tables:
+        points += read_table(table)
     lines = model_lines(points, d_b)
     analysed = [p for p in points if p.r_2T is not None]
     best = max(analysed, key=lambda p: p.r_2T) if analysed else None
@@ -369,6 +448,9 @@ def cmd_map(args: argparse.Namespace) -> int:
     write_csv(output / "map.csv", content["points"])
     if args.bands is not None:
         for point in points:
+            if not (point.path / "analysis" / SUMMARY_NAME).exists():
+                raise VibrobedError(f"--bands needs the case folders; {point.case} came from the table {point.path} "
+                                    "without its folder")
             summary = load_summary(point.path / "analysis" / SUMMARY_NAME)
             spin_up = float((summary.get("parameters") or {}).get("spin_up") or 0.0)
             profile = banded_correlation(_case_source(point.path, args.pixel_size), point.frequency, args.bands,
@@ -389,7 +471,8 @@ def cmd_map(args: argparse.Namespace) -> int:
               + ("" if best["amplitude"] is None else f", A = {1000 * best['amplitude']:g} mm")
               + f" ({best['case']})")
     for line in content["model_lines"]:
-        text = f"  model: f_r* = {line['f_r_star']:.3g} Hz (Eq. 1, h0 = {line['h0']:g} m)"
+        where = "the sweep table's value" if line["h0"] is None else f"h0 = {line['h0']:g} m"
+        text = f"  model: f_r* = {line['f_r_star']:.3g} Hz (Eq. 1, {where})"
         if line.get("f_rc_star") is not None:
             text += f", f_r,c* = {line['f_rc_star']:.3g} Hz (Eq. 2, h_1,c* = {line['h_1c_star']:.3g} m)"
         print(text)

@@ -97,6 +97,46 @@ def test_map_command_and_design_comparison(tmp_path, capsys):
     assert stop.value.code == 2
 
 
+def test_map_from_the_sweep_table(tmp_path):
+    """The CSV of 'vibrobed-case sweep' (columns as it writes them): A from Gamma, f_r* from the table,
+    D_b the mean measured one; a row whose case folder sits beside the table is read from the folder."""
+    import csv
+
+    columns = ["case", "status", "vibration.frequency", "U", "Umf", "Umf_source", "Gamma", "f_r_star", "period",
+               "n_cells", "variant", "parameters.frequency", "correlation.r.2T.mean", "correlation.r.1T.mean",
+               "bubbles.bubbles_per_row.mean", "bubbles.lambda_H.mean", "bubbles.D_b.mean"]
+    f_r_star = float(theory.resonant_frequency(0.1))
+    rows = []
+    for f, r2, r1, n, d in ((4.0, 0.6, 0.5, 3.0, 0.018), (5.0, 0.9, 0.3, 3.0, 0.022), (6.0, 0.5, 0.4, 2.0, 0.020)):
+        gamma = 4.5e-3 * (2 * math.pi * f) ** 2 / 9.81
+        rows.append([f"frequency-{f:g}", "done", f, 0.06, 0.046, "wen-yu", gamma, f_r_star, 1 / f, 4350, "vibration",
+                     f, r2, r1, n, 0.06, d])
+    rows.append(["frequency-7", "failed (exit 1)", 7.0, 0.06, 0.046, "wen-yu", 1.0, f_r_star, 1 / 7, 4350,
+                 "vibration", "", "", "", "", "", ""])
+    rows.append(["frequency-8", "done", 8.0] + [""] * 14)  # its folder beside the table has the analysis
+    table = tmp_path / "sweep-frequency.csv"
+    with open(table, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(columns)
+        writer.writerows(rows)
+    folder = tmp_path / "sweep-frequency" / "frequency-8" / "analysis"
+    folder.mkdir(parents=True)
+    folder.joinpath("summary.json").write_text(json.dumps(_summary(8.0, 0.2, 0.1, 1.0, {"amplitude": 2e-3})))
+    content, points = build_map([table])
+    assert [p.case for p in points] == ["frequency-4", "frequency-5", "frequency-6", "frequency-8"]
+    by_case = {p.case: p for p in points}
+    assert by_case["frequency-5"].amplitude == pytest.approx(4.5e-3)
+    assert by_case["frequency-5"].rows and not by_case["frequency-6"].rows
+    assert by_case["frequency-8"].amplitude == 2e-3 and by_case["frequency-8"].path.is_dir()
+    assert content["best"]["case"] == "frequency-5"
+    (line,) = content["model_lines"]
+    assert line["f_r_star"] == pytest.approx(f_r_star) and line["h0"] is None
+    assert line["D_b"] == pytest.approx(np.mean([0.018, 0.022, 0.020, 0.02]))  # the summary's D_b 0.02 too
+    assert line["f_rc_star"] == pytest.approx(float(theory.resonant_frequency(2.023 * line["D_b"])), rel=5e-4)
+    assert main(["map", str(table), "-o", str(tmp_path / "out")]) == 0
+    assert main(["map", str(table), "-o", str(tmp_path / "out2"), "--bands", "0.02"]) == 1  # no folders
+
+
 def test_band_edges_cover_the_window():
     assert band_edges(10, 3) == [(0, 3), (3, 6), (6, 10)]
     assert band_edges(9, 3) == [(0, 3), (3, 6), (6, 9)]
