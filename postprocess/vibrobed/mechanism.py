@@ -10,8 +10,8 @@ field on the same pixel grid:
   bubble's column extent, from its lowest pixel down ``depth`` x D_b (default one
   diameter), excluding bubble pixels; a bubble whose band would leave the
   window is skipped;
-- the *control* is every other pixel with data: not in a bubble, not in a band;
-  its mean pressure is taken row by row, so each band pixel is compared with
+- the *control* is every other pixel with data: not in a band and not gas (no
+  bubble, no void the detection dropped, no freeboard); its mean pressure is taken row by row, so each band pixel is compared with
   pixels at its own height (a hydrostatic gradient cancels);
 - the frame's ratio is sum(p over band pixels) / sum(control row mean over the
   same pixels): 1 when the pressure below bubbles is that of the bed around
@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bubbles import DetectionSettings, check_threshold, detect_bubbles
+from .bubbles import DetectionSettings, check_threshold, detect_bubbles, gas_mask
 from .errors import VibrobedError
 from .frames import Frame, check_same_grid
 
@@ -100,14 +100,21 @@ def bubble_bands(labels: np.ndarray, diameters_pixels: np.ndarray, depth_diamete
 
 
 def band_ratio(labels: np.ndarray, diameters_pixels: np.ndarray, pressure: np.ndarray, time: float = 0.0,
-               depth_diameters: float = 1.0) -> BandRatio:
-    """The below-bubble pressure ratio of one frame (see the module description)."""
+               depth_diameters: float = 1.0, voids: np.ndarray | None = None) -> BandRatio:
+    """The below-bubble pressure ratio of one frame (see the module description).
+
+    ``voids``: every gas pixel of the frame (kept bubbles, and the regions the
+    detection dropped: too small, at the distributor, the freeboard); they are in
+    neither the bands nor the control.
+    """
     if pressure.shape != labels.shape:
         raise VibrobedError(f"pressure frame shape {pressure.shape} differs from the bubble labels {labels.shape}")
     band, fitting = bubble_bands(labels, diameters_pixels, depth_diameters)
-    valid = np.isfinite(pressure)
+    valid = np.isfinite(pressure) & (labels == 0)
+    if voids is not None:
+        valid &= ~voids
     band &= valid
-    control = valid & ~band & (labels == 0)
+    control = valid & ~band
     # the control's mean per row, and which rows have any control pixel
     control_sum = np.where(control, pressure, 0.0).sum(axis=1)
     control_count = control.sum(axis=1)
@@ -129,7 +136,8 @@ def frame_ratio(alpha: Frame, pressure: Frame, settings: MechanismSettings) -> t
     check_same_grid(alpha.grid, pressure)
     found = detect_bubbles(alpha, settings.detection, keep_labels=True)
     diameters = found.diameter / alpha.grid.pixel_size
-    return band_ratio(found.labels, diameters, pressure.data, alpha.time, settings.depth_diameters), found
+    voids = gas_mask(alpha, settings.detection)
+    return band_ratio(found.labels, diameters, pressure.data, alpha.time, settings.depth_diameters, voids), found
 
 
 def paired(alpha_frames: Iterable[Frame], pressure_frames: Iterable[Frame], tolerance: float = 1e-9
@@ -259,6 +267,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--threshold", type=float, default=0.8, help="gas fraction of a bubble pixel (default 0.8)")
     p.add_argument("--min-diameter-pixels", type=float, default=3.0, help="smallest bubble (default 3 pixels)")
     p.add_argument("--depth", type=float, default=1.0, help="band depth in bubble diameters (default 1)")
+    p.add_argument("--unit", default="Pa", help="unit of the measured field in the figure (default Pa)")
     p.add_argument("--output", "-o", type=Path, required=True, help="output folder")
     p.add_argument("--overwrite", action="store_true", help="allow writing into a folder that holds results")
     p.set_defaults(handler=cmd_mechanism)
@@ -323,7 +332,7 @@ def cmd_mechanism(args: argparse.Namespace) -> int:
     write_csv(output / "mechanism.csv", [r.as_dict() for r in result.ratios])
     if result.shown is not None:
         alpha, pressure, found, shown = result.shown
-        unit = "Pa" if args.contact_force is None else "-, contact force/weight"
+        unit = args.unit if args.contact_force is None else "-, contact force/weight"
         summary["colour_scales"] = draw(alpha, pressure, found, shown, output / "mechanism.png",
                                         args.pressure_field, args.depth, unit)
         summary["figure_time"] = alpha.time

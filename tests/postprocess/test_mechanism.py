@@ -103,6 +103,19 @@ def test_a_cap_elsewhere_does_not_count_and_a_cut_band_is_skipped():
     assert result.ratio == pytest.approx(1.5, rel=1e-12)
 
 
+def test_voids_the_detection_drops_are_not_control():
+    """A 2 x 2 void (below the minimum bubble size) at a band's height holds no pressure; it must not lower
+    the control (it would make the ratio 1.5 x (N/(N-4)) instead of 1.5)."""
+    alpha = _alpha()
+    alpha[33:35, 45:47] = 0.0
+    pressure = _hydrostatic()
+    pressure[_cap_mask()] *= 1.5
+    pressure[33:35, 45:47] = 0.0
+    result = _ratio(alpha, pressure)
+    assert result.bubbles == 3
+    assert result.ratio == pytest.approx(1.5, rel=1e-12)
+
+
 def test_frame_without_bubbles_has_an_undefined_ratio_and_runs_average():
     empty = _ratio(np.full(GRID.shape, 0.6, dtype=np.float32), _hydrostatic())
     assert empty.bands == 0 and math.isnan(empty.ratio)
