@@ -177,6 +177,19 @@ def queue() -> dict[str, str]:
     return out
 
 
+def queue_or_empty(say: Callable[[str], None] = lambda s: print(s, file=sys.stderr)
+                  ) -> dict[str, str]:
+    """The queue, or nothing (with a note) where SLURM is missing or does not answer:
+    the states then come from the cases' markers alone."""
+    if not available():
+        return {}
+    try:
+        return queue()
+    except SlurmError as err:
+        say(f"note: {err}; states from the cases' markers only")
+        return {}
+
+
 def ended_state(job: str) -> str | None:
     """The final SLURM state of a job no longer queued: sacct, else scontrol (which knows
     jobs for MinJobAge after they end), else None."""
@@ -256,8 +269,9 @@ def case_state(case: Path, digest: str | None, jobs: dict[str, str]) -> CaseStat
     sub_job = str(submitted.get("job", ""))
     for candidate in dict.fromkeys(j for j in (sub_job, job) if j):
         if candidate in jobs:
-            return CaseState(QUEUED.get(jobs[candidate], "running"), candidate,
-                             jobs[candidate].lower(), progress(case))
+            ours = QUEUED.get(jobs[candidate], "running")
+            theirs = jobs[candidate].lower()
+            return CaseState(ours, candidate, "" if theirs == ours else theirs, progress(case))
     if digest is not None and submitted and submitted.get("digest") != digest:
         return CaseState("not submitted", job, "parameters changed since the last submission")
     if marked == "failed":
@@ -265,7 +279,8 @@ def case_state(case: Path, digest: str | None, jobs: dict[str, str]) -> CaseStat
     if marked in ("running", "cancelled", "done") or submitted:
         final = ended_state(job) if job else None
         if final is not None and ENDED.get(final) in ("failed", "cancelled"):
-            return CaseState(ENDED[final], job, final.lower(), progress(case))
+            return CaseState(ENDED[final], job, "" if final.lower() == ENDED[final]
+                             else final.lower(), progress(case))
         if marked == "cancelled":
             return CaseState("cancelled", job, "", progress(case))
         if marked == "running":
@@ -291,10 +306,11 @@ def submit_sweep(sweep: Any, overrides: list[str] | None = None, dry_run: bool =
     restarts from its last written time; a failed or changed one starts afresh."""
     from .sweep import MARKER, write_table
     output = sweep.output.resolve()
-    jobs = queue() if available() else {}
     if not dry_run and not available():
         raise SlurmError("sbatch/squeue not found: --scheduler slurm needs a SLURM login node "
                          "(or use the default --scheduler local)")
+    # a real submission must know the queue (or it would submit a queued case twice)
+    jobs = queue_or_empty(say) if dry_run else queue()
     todo, states = [], {}
     for c in sweep.cases:
         st = case_state(c.path, c.digest, jobs) if c.path.exists() else CaseState("not submitted")
@@ -383,7 +399,7 @@ def load_manifest_sweep(sweep_dir: str | Path) -> Any:
 
 
 def sweep_states(sweep: Any) -> dict[str, CaseState]:
-    jobs = queue() if available() else {}
+    jobs = queue_or_empty()
     return {c.name: (case_state(c.path, c.digest, jobs) if c.path.exists()
                      else CaseState("not submitted")) for c in sweep.cases}
 
@@ -405,7 +421,7 @@ def status_rows(path: str | Path) -> list[tuple[str, CaseState]]:
         sweep = load_manifest_sweep(path)
         states = sweep_states(sweep)
         return [(c.name, states[c.name]) for c in sweep.cases]
-    jobs = queue() if available() else {}
+    jobs = queue_or_empty()
     if (path / "vibrobed-case.json").exists():
         return [(path.name, case_state(path, None, jobs))]
     cases = sorted(p for p in path.iterdir() if (p / "vibrobed-case.json").exists()) \

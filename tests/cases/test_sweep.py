@@ -127,3 +127,33 @@ def test_bad_sweep_files(tmp_path, sweep_file):
     with pytest.raises(ParamError) as info:
         load_sweep(bad)
     assert any("vibration.amplitude" in p and "amplitude--0.002" in p for p in info.value.problems)
+
+
+def test_batch_settings_do_not_rerun_finished_cases(tmp_path, sweep_file):
+    run_sweep(load_sweep(sweep_file), say=lambda s: None)
+    (tmp_path / "runs.log").unlink()
+    lines: list[str] = []
+    run_sweep(load_sweep(sweep_file, ["slurm.time=30", 'slurm.partition="short"']),
+              say=lines.append)
+    assert runs(tmp_path) == [] and "6 finished earlier" in lines[0]
+
+
+def test_status_and_slurm_dry_run(tmp_path, sweep_file, capsys):
+    (tmp_path / "fail-frequency-6_U_Umf-1.2").write_text("")
+    run_sweep(load_sweep(sweep_file), say=lambda s: None)
+    capsys.readouterr()
+    # a local sweep folder: finished cases from their markers, the failed one not finished
+    assert main(["status", str(tmp_path / "cases")]) == 0
+    rows = {ln.split()[0]: ln.split()[1] for ln in capsys.readouterr().out.splitlines()[:-1]}
+    assert len(rows) == 6 and rows.pop("frequency-6_U_Umf-1.2") == "not"
+    assert set(rows.values()) == {"done"}
+    # --scheduler slurm --dry-run: job scripts for the unfinished case only, nothing submitted
+    assert main(["sweep", str(sweep_file), "--scheduler", "slurm", "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    assert "5 finished" in out and "1 to submit" in out and "not submitted" in out
+    script = (tmp_path / "cases" / "slurm" / "run-1.sbatch").read_text()
+    assert "#SBATCH --array=0-0" in script and "frequency-6_U_Umf-1.2" in script
+    assert "#SBATCH --ntasks=2" in script            # run.ranks of the example
+    assert (tmp_path / "cases" / "frequency-6_U_Umf-1.2" / "job.slurm").exists()
+    assert not (tmp_path / "cases" / "frequency-4_U_Umf-1.2" / "job.slurm").exists()
+    assert not (tmp_path / "cases" / "slurm" / "sweep.json").exists()
