@@ -19,7 +19,8 @@ Description
     FatalIOError naming the dictionary, the entry, its value and the
     interval, e.g.
 
-        Entry 'frequency' = 0 in dictionary .../sinusoidalCoeffs is out of
+        Entry 'frequency' = 0 in dictionary
+        ".../constant/frameMotionProperties.sinusoidalCoeffs" is out of
         range: it must satisfy 0 < frequency
 
     The folder src/include has no library: the frictional-stress,

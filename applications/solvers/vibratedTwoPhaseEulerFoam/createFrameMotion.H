@@ -73,22 +73,6 @@ if
 Info<< "Energy equations: " << (solveEnergy ? "solved" : "skipped (isothermal)")
     << endl;
 
-// Frame-motion time series (master only)
-autoPtr<OFstream> frameMotionFilePtr;
-if (Pstream::master())
-{
-    const fileName dir
-    (
-        runTime.globalPath()/"postProcessing"/"frameMotion"
-       /runTime.timeName()
-    );
-    mkDir(dir);
-    frameMotionFilePtr.reset(new OFstream(dir/"frameMotion.dat"));
-    OFstream& os = frameMotionFilePtr();
-    os.precision(10);
-    os  << "# frame motion model: " << frame.type() << nl
-        << "# direction: " << frame.direction() << nl
-        << "# period [s]: " << frame.period() << nl
-        << "# t  x_x x_y x_z  v_x v_y v_z  a_x a_y a_z  gEff_x gEff_y gEff_z"
-        << "  (SI)" << endl;
-}
+// Frame-motion time series (libvibroBedFrameMotion, shared with
+// vibratedCfdDemFoam): postProcessing/frameMotion/<startTime>/frameMotion.dat
+frameMotionLog frameLog(runTime, frame);

@@ -32,14 +32,5 @@
     Info<< "Frame: x = " << x << " v = " << v << " a = " << a
         << " gEff = " << g.value() << endl;
 
-    if (frameMotionFilePtr.valid())
-    {
-        OFstream& os = frameMotionFilePtr();
-        os  << t << tab
-            << x.x() << ' ' << x.y() << ' ' << x.z() << tab
-            << v.x() << ' ' << v.y() << ' ' << v.z() << tab
-            << a.x() << ' ' << a.y() << ' ' << a.z() << tab
-            << g.value().x() << ' ' << g.value().y() << ' ' << g.value().z()
-            << endl;
-    }
+    frameLog.write(t, gLab.value());
 }
