@@ -36,7 +36,7 @@ import numpy as np
 
 from .bubbles import DetectionSettings, check_threshold, detect_bubbles, gas_mask
 from .errors import VibrobedError
-from .frames import Frame, check_same_grid
+from .frames import Frame, PixelGrid, check_same_grid
 
 #: Colour scale of the solids-fraction panel (as the snapshot strip).
 ALPHA_RANGE = (0.0, 0.65)
@@ -287,8 +287,6 @@ def _pairs(args: argparse.Namespace) -> tuple[Iterator[tuple[Frame, Frame]], str
 
         if args.window is None or args.pixel_size is None:
             raise VibrobedError("particle dumps need --window X0 X1 Y0 Y1 and --pixel-size (the binning cells)")
-        from .frames import PixelGrid
-
         grid = PixelGrid(*args.window, args.pixel_size)
         timed = [t for t in readers.liggghts_timed_files(args.series or args.source, args.dem_timestep)
                  if args.start <= t.time <= args.end]

@@ -35,7 +35,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -315,8 +315,6 @@ def banded_correlation(source, frequency: float, band_height: float, spin_up: fl
     and margins; frequency and spin-up are set here).  Heights are band centres
     above the bottom of the frames (the distributor).
     """
-    from dataclasses import replace
-
     from .analysis import AnalysisSettings, choose_window, first_pass
     from .correlation import PeriodicCorrelator
 
