@@ -2,8 +2,8 @@
 a case cancelled while the other finishes, resubmission of the cancelled case only (it restarts
 from its last written time), final table with both.
 
-Two 1-rank cases of the reduced stability bed (8 x 16 cells): 3 periods (about 5 s with the
-analysis) and 20 periods (long enough to cancel it once it has written a time).
+Two 1-rank cases of the tiny bed tests/cluster/tiny.toml (8 x 16 cells): 3 periods (about 5 s
+with the analysis) and 20 periods (long enough to cancel it once it has written a time).
 
 License: GPL-3.0-or-later
 """
@@ -22,7 +22,7 @@ import pytest
 
 pytestmark = [pytest.mark.foam, pytest.mark.slurm]
 
-BASE = Path(__file__).resolve().parents[1] / "stability" / "base.toml"
+BASE = Path(__file__).resolve().parent / "tiny.toml"
 SHORT, LONG = "end_periods-3", "end_periods-20"
 PERIOD = 0.2                      # s, 5 Hz
 
