@@ -5,7 +5,9 @@ how to combine them; ``run_sweep`` writes one case per combination, runs them
 (one multi-rank case at a time, or several serial ones side by side, within
 the machine's cores), skips cases finished earlier (marker file
 ``.vibrobed-sweep-done`` holding the case's parameter hash) and collects every
-case's ``analysis/summary.json`` into one CSV table.
+case's ``analysis/summary.json`` into one CSV table.  On a SLURM cluster
+(``vibrobed-case sweep --scheduler slurm``) the same cases, markers and table go
+through ``slurm.submit_sweep`` instead: a job array and a dependent tabulation job.
 
 License: GPL-3.0-or-later
 """
