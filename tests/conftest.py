@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from foamenv import FoamEnvironmentError, sourced_environment
+from vibrobed.foamenv import FoamEnvironmentError, sourced_environment
 
 REPO = Path(__file__).resolve().parents[1]
 

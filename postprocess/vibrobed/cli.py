@@ -27,7 +27,7 @@ from .correlation import DEFAULT_VARIANCE_FLOOR
 from .frames import BedWindowSettings
 from .bubbles import DEFAULT_THRESHOLDS, DetectionSettings, check_threshold
 from .errors import VibrobedError
-from .foamdict import frame_motion_frequency, frame_motion_start
+from .readers import frame_motion_frequency, frame_motion_start
 from .report import load_summary, markdown_report, prepare_output_dir, refuse_existing_file, write_csv, write_json
 from .sources import KINDS, SourceOptions, open_source
 

@@ -8,9 +8,11 @@ Sources
 - LIGGGHTS ``dump custom/vtk`` particle files: particle volumes binned into
   pixel cells of a quasi-2D slab, giving a solids fraction.
 - Camera images (a list of files) or a video (opencv): grey level.
+- Our own tables: ``bedMonitor.dat`` and ``frameMotion.dat`` by column name.
+- OpenFOAM dictionaries and field files (``internalField``), ASCII or binary, through foamlib.
 
 Every reader is a generator: one frame in memory at a time.  File parsing is
-left to pyvista/VTK and opencv.
+left to pyvista/VTK, foamlib and opencv.
 
 License: GPL-3.0-or-later
 """
@@ -24,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from foamlib import FoamFieldFile, FoamFile
 
 from .errors import VibrobedError
 from .frames import GREY_LEVEL, SOLIDS_FRACTION, Frame, PixelGrid
@@ -283,31 +286,156 @@ def openfoam_frames(
 
 
 # --------------------------------------------------------------------------- #
-# bedMonitor function object
+# Our own .dat files: bedMonitor and the frame-motion log
 # --------------------------------------------------------------------------- #
+
+#: Columns of postProcessing/frameMotion/<startTime>/frameMotion.dat (both solvers, SI).
+FRAME_MOTION_COLUMNS = ("t", "x_x", "x_y", "x_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z",
+                        "gEff_x", "gEff_y", "gEff_z")
+
+
+def _start_time_files(root: Path, pattern: str) -> list[Path]:
+    """Non-empty files ``<root>/<startTime>/<pattern>`` in start-time order (restarts joined)."""
+    return sorted((f for f in root.glob(f"*/{pattern}") if f.stat().st_size > 0),
+                  key=lambda f: float(f.parent.name))
+
+
+def _read_headed_table(files: Sequence[Path], first: str, what: str) -> dict[str, np.ndarray]:
+    """Columns by name of whitespace tables whose ``#`` header line starts with ``first``.
+
+    Header tokens in parentheses (a units note such as ``(SI)``) are not columns.  Rows of
+    the files are joined in order; non-finite entries are kept.
+    """
+    cols: list[str] | None = None
+    rows: list[list[float]] = []
+    for f in files:
+        for line in f.read_text().splitlines():
+            if line.startswith("#"):
+                tokens = line[1:].split()
+                if tokens[:1] == [first]:
+                    cols = [t for t in tokens if not t.startswith("(")]
+            elif line.strip():
+                rows.append([float(x) for x in line.split()])
+    if cols is None or not rows:
+        raise VibrobedError(f"{what}: no '# {first} ...' header or no data")
+    data = np.array(rows, dtype=float)
+    if data.ndim != 2 or data.shape[1] != len(cols):
+        raise VibrobedError(f"{what}: {len(cols)} header columns but rows of another length")
+    return {c: data[:, k] for k, c in enumerate(cols)}
+
 
 def read_bed_monitor(case_dir: Path, name: str = "bedMonitor") -> dict[str, np.ndarray]:
     """Columns of ``postProcessing/<name>/<startTime>/bedMonitor*.dat`` by header name
     (``Time``, ``dp``, ``Ms``, ...), the start-time folders of a restarted run joined in order.
     Non-finite entries are kept (a check may want to see them)."""
     root = Path(case_dir) / "postProcessing" / name
-    files = sorted((f for f in root.glob("*/bedMonitor*.dat") if f.stat().st_size > 0),
-                   key=lambda f: float(f.parent.name))
+    files = _start_time_files(root, "bedMonitor*.dat")
     if not files:
         raise VibrobedError(f"{root}: no bedMonitor output")
-    cols: list[str] | None = None
-    rows: list[list[float]] = []
-    for f in files:
-        for line in f.read_text().splitlines():
-            if line.startswith("#"):
-                if line[1:].split()[:1] == ["Time"]:
-                    cols = line[1:].split()
-            elif line.strip():
-                rows.append([float(x) for x in line.split()])
-    if cols is None or not rows:
-        raise VibrobedError(f"{root}: bedMonitor output without a '# Time' header or data")
-    data = np.array(rows, dtype=float)
-    return {c: data[:, k] for k, c in enumerate(cols)}
+    return _read_headed_table(files, "Time", f"{root} (bedMonitor)")
+
+
+def read_frame_motion(path: Path) -> dict[str, np.ndarray]:
+    """The frame-motion log of either solver by column name (``FRAME_MOTION_COLUMNS``: t,
+    displacement x_*, velocity v_*, acceleration a_*, effective gravity gEff_*; SI).
+
+    ``path`` is a case (every ``postProcessing/frameMotion/<startTime>/frameMotion.dat``,
+    restarts joined in order) or one frameMotion.dat file.
+    """
+    path = Path(path)
+    if path.is_file():
+        files = [path]
+    else:
+        files = _start_time_files(path / "postProcessing" / "frameMotion", "frameMotion.dat")
+        if not files:
+            raise VibrobedError(f"{path}: no postProcessing/frameMotion/*/frameMotion.dat")
+    table = _read_headed_table(files, "t", f"{path} (frameMotion.dat)")
+    if tuple(table) != FRAME_MOTION_COLUMNS:
+        raise VibrobedError(f"{path}: frameMotion.dat columns {' '.join(table)}, expected "
+                            + " ".join(FRAME_MOTION_COLUMNS))
+    return table
+
+
+def frame_motion_vectors(table: dict[str, np.ndarray], quantity: str) -> np.ndarray:
+    """(n, 3) array of one vector of the frame-motion log: ``x``, ``v``, ``a`` or ``gEff``."""
+    return np.column_stack([table[f"{quantity}_{c}"] for c in "xyz"])
+
+
+# --------------------------------------------------------------------------- #
+# OpenFOAM dictionaries and fields (foamlib: ASCII and binary)
+# --------------------------------------------------------------------------- #
+
+def read_internal_field(path: Path) -> np.ndarray:
+    """internalField of an OpenFOAM field file: (n,) for scalars, (n, k) for vectors/tensors.
+
+    A uniform field gives one row (shape (1,) or (1, k)); the mesh size is not in the file.
+    """
+    try:
+        field = FoamFieldFile(Path(path))
+        value = field.internal_field
+        scalar = "Scalar" in str(field.class_)
+    except (OSError, KeyError, ValueError) as error:
+        raise VibrobedError(f"cannot read internalField of {path}: {error}") from None
+    data = np.asarray(value, dtype=float)
+    if data.ndim == 0:
+        return data.reshape(1)
+    if data.ndim == 1 and not scalar:
+        return data.reshape(1, -1)          # uniform vector/tensor
+    return data
+
+
+def read_foam_dictionary(path: Path) -> dict:
+    """An OpenFOAM dictionary file as nested dicts (foamlib's values: numbers, lists, strings,
+    ``Dimensioned``)."""
+    try:
+        return FoamFile(Path(path)).as_dict()
+    except OSError as error:
+        raise VibrobedError(f"cannot read {path}: {error.strerror}") from None
+    except ValueError as error:
+        raise VibrobedError(f"cannot parse {path}: {error}") from None
+
+
+def _number(value: object, where: str) -> float:
+    """A dictionary scalar, plain or dimensioned (``frequency [0 0 -1 0 0] 5``)."""
+    value = getattr(value, "value", value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise VibrobedError(f"{where}: '{value}' is not a number")
+    return float(value)
+
+
+def frame_motion_frequency(case_dir: Path) -> float | None:
+    """Vibration frequency [Hz] from constant/frameMotionProperties, None if not periodic.
+
+    Only the ``sinusoidal`` model has a frequency; ``none`` and ``table`` give None.
+    """
+    path = Path(case_dir) / "constant" / "frameMotionProperties"
+    if not path.is_file():
+        return None
+    entries = read_foam_dictionary(path)
+    if entries.get("frameMotion", "none") != "sinusoidal":
+        return None
+    coeffs = entries.get("sinusoidalCoeffs")
+    if not isinstance(coeffs, dict) or "frequency" not in coeffs:
+        raise VibrobedError(f"{path}: sinusoidalCoeffs has no 'frequency' entry")
+    frequency = _number(coeffs["frequency"], f"{path}: frequency")
+    if frequency <= 0:
+        raise VibrobedError(f"{path}: frequency must be positive, got {frequency}")
+    return frequency
+
+
+def frame_motion_start(case_dir: Path) -> float:
+    """Time [s] at which the sinusoidal motion reaches full amplitude: startTime + rampPeriods / f.
+
+    0 when the case has no sinusoidal motion or the entries are absent.
+    """
+    frequency = frame_motion_frequency(case_dir)
+    if frequency is None:
+        return 0.0
+    path = Path(case_dir) / "constant" / "frameMotionProperties"
+    coeffs = read_foam_dictionary(path)["sinusoidalCoeffs"]
+    start = _number(coeffs.get("startTime", 0), f"{path}: startTime")
+    ramp = _number(coeffs.get("rampPeriods", 0), f"{path}: rampPeriods")
+    return start + ramp / frequency
 
 
 # --------------------------------------------------------------------------- #

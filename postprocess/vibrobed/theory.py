@@ -167,14 +167,14 @@ def ergun_pressure_gradient(
     return viscous + inertial
 
 
-# The paper's Table 1 (experiment columns as printed; model columns u_b*,
-# f_r,c*, h_1,c* as printed).  D_b and h_1,c in mm, u_b in m/s.
+# The paper's Table 1 (experiment columns as printed, with their spread "± sd"; model
+# columns u_b*, f_r,c*, h_1,c* as printed).  D_b and h_1,c in mm, u_b in m/s.
 PAPER_TABLE1: tuple[dict[str, object], ...] = (
-    {"particles": "glass 150-212 um, 2500 kg/m3", "D_b": 17, "u_b": 0.29, "u_b_star": 0.29, "f_rc_star": 5.05, "h_1c": 43, "h_1c_star": 35},
-    {"particles": "glass 212-300 um, 2500 kg/m3", "D_b": 20, "u_b": 0.31, "u_b_star": 0.31, "f_rc_star": 4.98, "h_1c": 44, "h_1c_star": 41},
-    {"particles": "glass 400-600 um, 2500 kg/m3", "D_b": 20, "u_b": 0.30, "u_b_star": 0.31, "f_rc_star": 5.17, "h_1c": 41, "h_1c_star": 41},
-    {"particles": "ceramic 400-600 um, 4100 kg/m3", "D_b": 22, "u_b": 0.32, "u_b_star": 0.33, "f_rc_star": 5.05, "h_1c": 43, "h_1c_star": 45},
-    {"particles": "ceramic 400-600 um, 6000 kg/m3", "D_b": 23, "u_b": 0.33, "u_b_star": 0.34, "f_rc_star": 4.88, "h_1c": 46, "h_1c_star": 47},
+    {"particles": "glass 150-212 um, 2500 kg/m3", "D_b": 17, "D_b_sd": 3, "u_b": 0.29, "u_b_sd": 0.04, "u_b_star": 0.29, "f_rc_star": 5.05, "h_1c": 43, "h_1c_sd": 3, "h_1c_star": 35},
+    {"particles": "glass 212-300 um, 2500 kg/m3", "D_b": 20, "D_b_sd": 3, "u_b": 0.31, "u_b_sd": 0.04, "u_b_star": 0.31, "f_rc_star": 4.98, "h_1c": 44, "h_1c_sd": 4, "h_1c_star": 41},
+    {"particles": "glass 400-600 um, 2500 kg/m3", "D_b": 20, "D_b_sd": 5, "u_b": 0.30, "u_b_sd": 0.06, "u_b_star": 0.31, "f_rc_star": 5.17, "h_1c": 41, "h_1c_sd": 4, "h_1c_star": 41},
+    {"particles": "ceramic 400-600 um, 4100 kg/m3", "D_b": 22, "D_b_sd": 5, "u_b": 0.32, "u_b_sd": 0.05, "u_b_star": 0.33, "f_rc_star": 5.05, "h_1c": 43, "h_1c_sd": 3, "h_1c_star": 45},
+    {"particles": "ceramic 400-600 um, 6000 kg/m3", "D_b": 23, "D_b_sd": 4, "u_b": 0.33, "u_b_sd": 0.05, "u_b_star": 0.34, "f_rc_star": 4.88, "h_1c": 46, "h_1c_sd": 4, "h_1c_star": 47},
 )
 
 # Inputs that reproduce every printed model entry of Table 1 with eps_s = 0.63.

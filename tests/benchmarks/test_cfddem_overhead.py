@@ -14,15 +14,12 @@ import os
 import re
 import resource
 import statistics
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "cfdDem"))
-
-from cfddem_case import CfdDemCase, liggghts_replay_script  # noqa: E402
+from vibrobed.stability.cfddem_case import CfdDemCase, liggghts_replay_script
 
 pytestmark = [pytest.mark.benchmark, pytest.mark.foam, pytest.mark.slow]
 

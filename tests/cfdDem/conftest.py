@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parent))        # cfddem_reference (test helpers)
 
-from cfddem_case import CfdDemCase  # noqa: E402
+from vibrobed.stability.cfddem_case import CfdDemCase  # noqa: E402
 
 
 @pytest.fixture

@@ -11,10 +11,11 @@ import shutil
 import numpy as np
 import pytest
 
-from cfddem_case import (
-    DRAG_LAWS, CfdDemCase, ergun_gradient, liggghts_replay_script, read_internal_field,
-    read_probes, read_text_dump, terminal_velocity,
+from cfddem_reference import (
+    DRAG_LAWS, ergun_gradient, read_probes, read_text_dump, terminal_velocity,
 )
+from vibrobed.readers import read_frame_motion, read_internal_field
+from vibrobed.stability.cfddem_case import CfdDemCase, liggghts_replay_script
 
 pytestmark = pytest.mark.foam
 
@@ -201,8 +202,8 @@ def test_particle_and_gas_feel_the_same_frame_gravity(cfddem_run):
     assert abs(row[2] - y_exp) < 0.02 * abs(y_free - y_exp)
     assert row[5] == pytest.approx(-G * T_end + A * w * (1 - math.cos(w * T_end)), abs=2e-3)
     # the gas side logged the same g_eff(t) = g - a(t) (column gEff_y of frameMotion.dat)
-    data = np.loadtxt(case / "postProcessing" / "frameMotion" / "0" / "frameMotion.dat")
-    t, gy = data[:, 0], data[:, 11]
+    motion = read_frame_motion(case)
+    t, gy = motion["t"], motion["gEff_y"]
     assert np.allclose(gy, -G + A * w**2 * np.sin(w * t), atol=1e-9 * A * w**2 + 1e-9)
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cfddem_case import CfdDemCase
+from vibrobed.stability.cfddem_case import CfdDemCase
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "solvers"))
 from tfm_cases import BedCase, prepare, run_solver, write_case  # noqa: E402

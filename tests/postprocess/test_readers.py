@@ -10,7 +10,7 @@ import meshio
 import numpy as np
 import pytest
 
-from vtk_cases import alpha_field, slab_mesh, write_liggghts_dump, write_vtkwrite_series
+from vtk_cases import alpha_field, slab_mesh, write_frame_motion, write_liggghts_dump, write_vtkwrite_series
 from vibrobed import readers
 from vibrobed.errors import VibrobedError
 from vibrobed.frames import GREY_LEVEL, PixelGrid
@@ -168,3 +168,124 @@ def test_bed_monitor_missing_output_is_named(tmp_path):
 
     with pytest.raises(VibrobedError, match="no bedMonitor output"):
         read_bed_monitor(tmp_path)
+
+
+# ----------------------------------------------------------------- frame-motion log
+FRAME_HEADER = ("# frame motion model: sinusoidal\n# direction: (0 1 0)\n# period [s]: 0.2\n"
+                "# t  x_x x_y x_z  v_x v_y v_z  a_x a_y a_z  gEff_x gEff_y gEff_z  (SI)\n")
+
+
+def _frame_rows(t: np.ndarray, amplitude: float = 2e-3, omega: float = 10 * np.pi) -> str:
+    y = amplitude * np.sin(omega * t)
+    v = amplitude * omega * np.cos(omega * t)
+    a = -amplitude * omega**2 * np.sin(omega * t)
+    return "".join(f"{ti} 0 {yi} 0 0 {vi} 0 0 {ai} 0 0 {-9.81 - ai} 0\n"
+                   for ti, yi, vi, ai in zip(t, y, v, a))
+
+
+def test_frame_motion_by_header_columns_restarts_joined(tmp_path):
+    t = np.linspace(0.001, 0.2, 40)
+    for start, part in (("0", t[:25]), ("0.125", t[25:])):
+        d = tmp_path / "postProcessing" / "frameMotion" / start
+        d.mkdir(parents=True)
+        (d / "frameMotion.dat").write_text(FRAME_HEADER + _frame_rows(part))
+    fm = readers.read_frame_motion(tmp_path)
+    assert tuple(fm) == readers.FRAME_MOTION_COLUMNS
+    assert np.allclose(fm["t"], t)
+    # g_eff = g - a: the vertical effective gravity is -9.81 minus the frame acceleration
+    assert np.allclose(fm["gEff_y"] + fm["a_y"], -9.81)
+    assert np.allclose(fm["x_y"], 2e-3 * np.sin(10 * np.pi * t))
+    g_eff = readers.frame_motion_vectors(fm, "gEff")
+    assert g_eff.shape == (40, 3) and np.all(g_eff[:, [0, 2]] == 0)
+    one = readers.read_frame_motion(tmp_path / "postProcessing" / "frameMotion" / "0" / "frameMotion.dat")
+    assert len(one["t"]) == 25
+
+
+def test_frame_motion_with_other_columns_is_refused(tmp_path):
+    f = tmp_path / "frameMotion.dat"
+    f.write_text("# t  y  v\n0.1 0 0\n")
+    with pytest.raises(VibrobedError, match="expected t x_x"):
+        readers.read_frame_motion(f)
+    f.write_text(FRAME_HEADER + "0.1 0 0\n")
+    with pytest.raises(VibrobedError, match="rows of another length"):
+        readers.read_frame_motion(f)
+    with pytest.raises(VibrobedError, match="no postProcessing/frameMotion"):
+        readers.read_frame_motion(tmp_path / "nocase")
+
+
+# ----------------------------------------------------------------- dictionaries (foamlib)
+def test_dictionary_nested_entries_comments_lists_and_dimensions(tmp_path):
+    path = tmp_path / "frameMotionProperties"
+    path.write_text("""
+    /* header */ FoamFile { version 2.0; format ascii; class dictionary; object frameMotionProperties; }
+    frameMotion sinusoidal; // the model
+    sinusoidalCoeffs { amplitude 4.5e-3; frequency [0 0 -1 0 0] 7.5; direction (0 1 0); }
+    tableCoeffs { file "<constant>/shaker.dat"; }
+    """)
+    entries = readers.read_foam_dictionary(path)
+    assert entries["frameMotion"] == "sinusoidal"
+    assert list(entries["sinusoidalCoeffs"]["direction"]) == [0, 1, 0]
+    assert entries["sinusoidalCoeffs"]["frequency"].value == 7.5
+    assert entries["tableCoeffs"]["file"] == '"<constant>/shaker.dat"'
+    path.write_text("a { b 1;")
+    with pytest.raises(VibrobedError, match="cannot parse"):
+        readers.read_foam_dictionary(path)
+
+
+def test_frequency_from_case(tmp_path):
+    assert readers.frame_motion_frequency(tmp_path) is None  # no file: no motion
+    write_frame_motion(tmp_path, 6.25)
+    assert readers.frame_motion_frequency(tmp_path) == 6.25
+    props = tmp_path / "constant" / "frameMotionProperties"
+    props.write_text("frameMotion table; tableCoeffs { file x; }")
+    assert readers.frame_motion_frequency(tmp_path) is None
+    props.write_text("frameMotion sinusoidal; sinusoidalCoeffs { }")
+    with pytest.raises(VibrobedError, match="no 'frequency'"):
+        readers.frame_motion_frequency(tmp_path)
+    props.write_text("frameMotion sinusoidal; sinusoidalCoeffs { frequency -2; }")
+    with pytest.raises(VibrobedError, match="must be positive"):
+        readers.frame_motion_frequency(tmp_path)
+
+
+def test_motion_start_from_start_time_and_ramp(tmp_path):
+    assert readers.frame_motion_start(tmp_path) == 0.0
+    (tmp_path / "constant").mkdir()
+    (tmp_path / "constant" / "frameMotionProperties").write_text(
+        "frameMotion sinusoidal; sinusoidalCoeffs { frequency 5; startTime 0.5; rampPeriods 3; }")
+    assert readers.frame_motion_start(tmp_path) == pytest.approx(0.5 + 3 / 5)
+
+
+# ----------------------------------------------------------------- fields (foamlib)
+def _field(path, cls: str, internal: str) -> None:
+    path.write_text(f"FoamFile {{ version 2.0; format ascii; class {cls}; object {path.name}; }}\n"
+                    f"dimensions [0 0 0 0 0 0 0];\ninternalField {internal};\n"
+                    "boundaryField { walls { type zeroGradient; } }\n")
+
+
+def test_internal_field_uniform_and_nonuniform(tmp_path):
+    _field(tmp_path / "alpha", "volScalarField", "nonuniform List<scalar> 3(0.1 0.55 0.6)")
+    assert np.allclose(readers.read_internal_field(tmp_path / "alpha"), [0.1, 0.55, 0.6])
+    _field(tmp_path / "a0", "volScalarField", "uniform 0.4")
+    assert readers.read_internal_field(tmp_path / "a0").tolist() == [0.4]
+    _field(tmp_path / "U", "volVectorField", "nonuniform List<vector> 2((1 2 3) (4 5 6))")
+    assert readers.read_internal_field(tmp_path / "U").tolist() == [[1, 2, 3], [4, 5, 6]]
+    _field(tmp_path / "U0", "volVectorField", "uniform (0 0.2 0)")
+    assert readers.read_internal_field(tmp_path / "U0").tolist() == [[0, 0.2, 0]]
+    with pytest.raises(VibrobedError, match="cannot read internalField"):
+        readers.read_internal_field(tmp_path / "missing")
+
+
+def test_internal_field_binary_matches_ascii(tmp_path):
+    from foamlib import FoamFieldFile
+
+    values = np.linspace(0.0, 0.6, 7)
+    ascii_ = tmp_path / "ascii"
+    _field(ascii_, "volScalarField", "nonuniform List<scalar> 7(" + " ".join(map(str, values)) + ")")
+    binary = tmp_path / "binary"
+    binary.write_text(ascii_.read_text())
+    f = FoamFieldFile(binary)
+    f.format = "binary"
+    f.internal_field = values            # foamlib writes the list in binary
+    raw = binary.read_bytes()
+    assert b"binary" in raw[:200] and b"7(0 " not in raw and b"7(0." not in raw
+    assert np.array_equal(readers.read_internal_field(binary), readers.read_internal_field(ascii_))

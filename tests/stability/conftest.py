@@ -4,14 +4,10 @@ License: GPL-3.0-or-later
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
-
-import scenes  # noqa: E402
+from vibrobed.stability import scenes
+from vibrobed.stability.table import write_table
 
 _RESULTS: dict[tuple[str, str], scenes.Result] = {}
 
@@ -24,7 +20,6 @@ def stability_results():
     """
     yield _RESULTS
     if all(c in _RESULTS for c in scenes.cells()):
-        scenes.write_table([_RESULTS[c] for c in scenes.cells()],
-                           scenes.REPO / "docs" / "reports" / "stability.md",
-                           "/root/.cache/vibrobed/venv/bin/python -m pytest tests/stability "
-                           "(or bin/vibrobed-stability)", "reduced")
+        write_table([_RESULTS[c] for c in scenes.cells()],
+                    scenes.REPO / "docs" / "reports" / "stability.md",
+                    "python -m pytest tests/stability (or bin/vibrobed-stability)", "reduced")

@@ -1,4 +1,4 @@
-"""vibroBed stability suite, reduced scenes (SPEC section 7): every scene x frictional model must
+"""vibroBed stability suite, reduced scenes: every scene x frictional model must
 survive (bounded alpha, solids mass kept, no NaN/Inf, time step above its floor) or stop with a
 message naming the cause.  Every scene runs decomposed on 2 MPI ranks (scenes.DEFAULT_RANKS);
 one test checks that the decomposition does not change the answer.  The table of the last
@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import scenes
+from vibrobed.stability import scenes
 
 pytestmark = [pytest.mark.foam, pytest.mark.mpi]
 

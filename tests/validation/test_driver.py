@@ -1,15 +1,10 @@
 # vibroBed: the validation driver's scene expansion and resume logic (fast, no solver runs).
 # License: GPL-3.0-or-later
-import importlib.util
-import sys
 import json
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-_spec = importlib.util.spec_from_file_location("vibrobed_validation_driver", HERE / "driver.py")
-drv = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = drv
-_spec.loader.exec_module(drv)
+from vibrobed.validation import driver as drv
+
 OP = drv.operating_point(drv.tomllib.loads(drv.SCENES.read_text()))
 
 

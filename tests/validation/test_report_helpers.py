@@ -1,17 +1,10 @@
 # vibroBed: the validation report's criterion and error helpers on synthetic summaries
 # (fast; part of the default test run). License: GPL-3.0-or-later
-import importlib.util
-import sys
 import math
-from pathlib import Path
 
 import pytest
 
-_spec = importlib.util.spec_from_file_location(
-    "vibrobed_validation_report", Path(__file__).resolve().parent / "report.py")
-rep = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = rep
-_spec.loader.exec_module(rep)
+from vibrobed.validation import report as rep
 
 
 def summary(r2, r1, db=0.02, per_row=3.0, per_frame=6.0):

@@ -2,8 +2,6 @@
 # validation.md, error-vs-runtime.md). Run by bin/vibrobed-validate after it writes the report
 # (pytest -m validation tests/validation); VIBROBED_VALIDATION_REPORT_DIR points elsewhere.
 # License: GPL-3.0-or-later
-import importlib.util
-import sys
 import json
 import math
 import os
@@ -12,13 +10,11 @@ from pathlib import Path
 
 import pytest
 
-HERE = Path(__file__).resolve().parent
+from vibrobed.theory import PAPER_TABLE1
+from vibrobed.validation import report as rep
+
 REPORT_DIR = Path(os.environ.get("VIBROBED_VALIDATION_REPORT_DIR",
-                                 HERE.parent.parent / "docs" / "reports"))
-_spec = importlib.util.spec_from_file_location("vibrobed_validation_report", HERE / "report.py")
-rep = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = rep
-_spec.loader.exec_module(rep)
+                                 Path(__file__).resolve().parents[2] / "docs" / "reports"))
 
 pytestmark = pytest.mark.validation
 
@@ -121,8 +117,8 @@ def test_theory_reproduces_table1(data):
     assert v["C3"] == pytest.approx(0.3341, abs=1e-4)
     assert v["u_b_star"] == pytest.approx(0.71 * math.sqrt(9.81 * 0.02), rel=1e-3)
     # every printed model column of Table 1 appears in the table1 text
-    for row in data["paper_table1"]:
-        assert f"{row[4]:.2f}" in th["table1_text"]
+    for row in PAPER_TABLE1:
+        assert f"{row['f_rc_star']:.2f}" in th["table1_text"]
 
 
 def test_reports_and_figures_exist(data):

@@ -1,11 +1,11 @@
-"""vibroBed tests: writer of small vibratedCfdDemFoam cases (box, gas, LIGGGHTS input).
+"""vibroBed: writer of small vibratedCfdDemFoam cases (box, gas, LIGGGHTS input).
+
+Used by the CFD-DEM stability scenes, the CFD-DEM tests and the coupling-overhead benchmark.
 
 License: GPL-3.0-or-later
 """
 from __future__ import annotations
 
-import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -356,86 +356,3 @@ PISO
 }
 """
 
-
-# ---------------------------------------------------------------- readers
-def read_probes(case: Path, field: str) -> tuple[np.ndarray, np.ndarray]:
-    """Time and values (one column per probe) of probes/<t>/<field>, all restarts."""
-    rows: dict[float, list[float]] = {}
-    for path in sorted((Path(case) / "postProcessing" / "probes").glob(f"*/{field}")):
-        for line in path.read_text().splitlines():
-            if not line.strip() or line.startswith("#"):
-                continue
-            clean = line.replace("(", " ").replace(")", " ").split()
-            rows[float(clean[0])] = [float(v) for v in clean[1:]]
-    t = np.array(sorted(rows))
-    return t, np.array([rows[k] for k in t])
-
-
-def read_internal_field(path: Path) -> np.ndarray:
-    """internalField of an ascii OpenFOAM field file (uniform or nonuniform)."""
-    text = Path(path).read_text()
-    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
-    if m:
-        vals = m.group(1).replace("(", " ").replace(")", " ").split()
-        return np.array([float(v) for v in vals])
-    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
-    if not m:
-        raise ValueError(f"no internalField in {path}")
-    kind, n, body = m.group(1), int(m.group(2)), m.group(3)
-    nums = np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float)
-    return nums.reshape(n, -1) if kind == "vector" else nums
-
-
-def read_text_dump(path: Path) -> np.ndarray:
-    """Rows (id x y z vx vy vz radius) of a LIGGGHTS 'dump custom' text file."""
-    lines = Path(path).read_text().splitlines()
-    start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
-    return np.array([[float(v) for v in l.split()] for l in lines[start:] if l.strip()])
-
-
-def ergun_gradient(eps: float, u: float, d: float, mu: float = 1.8e-5, rho: float = 1.2) -> float:
-    """Ergun pressure gradient [Pa/m] for superficial velocity u."""
-    return 150 * (1 - eps) ** 2 * mu * u / (eps**3 * d**2) + 1.75 * (1 - eps) * rho * u**2 / (eps**3 * d)
-
-
-def terminal_velocity(coeff, d: float, rho_p: float, eps: float = 1.0, rho: float = 1.2,
-                      mu: float = 1.8e-5, g: float = 9.81) -> float:
-    """Slip speed w where coeff(eps, d, w) * w = (rho_p - rho) g V (bisection)."""
-    weight = (rho_p - rho) * g * math.pi / 6 * d**3
-    lo, hi = 1e-9, 100.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if coeff(eps, d, mid, rho, mu) * mid > weight:
-            hi = mid
-        else:
-            lo = mid
-    return 0.5 * (lo + hi)
-
-
-# independent Python forms of the three drag laws, per-particle coefficient [kg/s]
-def c_gidaspow(eps, d, w, rho, mu):
-    vp = math.pi / 6 * d**3
-    if eps < 0.8:
-        return vp * (150 * (1 - eps) * mu / (eps * d * d) + 1.75 * rho * w / d)
-    re = eps * rho * w * d / mu
-    cd = 24 / re * (1 + 0.15 * re**0.687) if re < 1000 else 0.44
-    return vp * 0.75 * cd * w * eps * rho / d * eps**-2.65
-
-
-def c_difelice(eps, d, w, rho, mu):
-    re = eps * rho * w * d / mu
-    chi = 3.7 - 0.65 * math.exp(-0.5 * (1.5 - math.log10(re)) ** 2)
-    cd = (0.63 + 4.8 / math.sqrt(re)) ** 2
-    return 0.5 * cd * w * rho * math.pi * d * d / 4 * eps ** (2 - chi)
-
-
-def c_beetstra(eps, d, w, rho, mu):
-    phi = 1 - eps
-    re = eps * rho * w * d / mu
-    f = (10 * phi / eps**2 + eps**2 * (1 + 1.5 * math.sqrt(phi))
-         + 0.413 * re / (24 * eps**2) * (1 / eps + 3 * phi * eps + 8.4 * re**-0.343)
-         / (1 + 10 ** (3 * phi) * re ** (-0.5 * (1 + 4 * phi))))
-    return 3 * math.pi * mu * d * eps * f
-
-
-DRAG_LAWS = {"GidaspowErgunWenYu": c_gidaspow, "DiFelice": c_difelice, "Beetstra": c_beetstra}

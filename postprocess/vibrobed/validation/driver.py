@@ -1,7 +1,12 @@
-# vibroBed validation driver: expands tests/validation/scenes.toml into cases written by
-# `vibrobed-case new`, runs them (resumable, a few at a time, under nice) and collects every
-# run's wall time and `vibrobed analyse` summary into runs.json for report.py.
-# License: GPL-3.0-or-later
+"""vibroBed validation driver (the ``vibrobed-validate`` command): expands the scenes file
+(``scenes.toml`` beside this module) into cases written by ``vibrobed-case new``, runs them
+(resumable, a few at a time, under nice) and collects every run's wall time and ``vibrobed
+analyse`` summary into runs.json for ``vibrobed.validation.report``.
+
+Paths in the scenes file (``base``, a scene's ``tutorial``) are relative to the checkout.
+
+License: GPL-3.0-or-later
+"""
 from __future__ import annotations
 
 import argparse
@@ -19,9 +24,12 @@ import tomllib
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parent.parent
-SCENES = HERE / "scenes.toml"
+from ..foamenv import repo_root
+from . import report
+
+REPO = repo_root()
+SCENES = Path(__file__).resolve().parent / "scenes.toml"
+REPORT_TESTS = REPO / "tests" / "validation" / "test_validation_report.py"
 DONE = ".vibrobed-validate-done"
 ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "explicit", "dem", "theory")
 _print_lock = threading.Lock()
@@ -167,13 +175,13 @@ def _env() -> dict[str, str]:
 def prepare(run: Run, runs_dir: Path, scenes_file: Path) -> Path:
     case = runs_dir / run.name
     if run.kind == "dem":
-        src = (scenes_file.parent / str(run.overrides["tutorial"])).resolve()
+        src = (REPO / str(run.overrides["tutorial"])).resolve()
         if case.exists():
             shutil.rmtree(case)
         shutil.copytree(src, case)
         return case
     spec = tomllib.loads(scenes_file.read_text())
-    base = (scenes_file.parent / spec["base"]).resolve()
+    base = (REPO / spec["base"]).resolve()
     cmd = ["vibrobed-case", "new", str(base), "-o", str(case), "--force"]
     for k, v in run.overrides.items():
         cmd += ["--set", f"{k}={json.dumps(v)}"]
@@ -267,7 +275,8 @@ def collect(run: Run, runs_dir: Path) -> dict:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="vibrobed-validate",
-        description="Run the paper's validation scenes (SPEC 3.4, 4, 5) and the error-against-"
+        description="Run the paper's validation scenes (frictional models, free bubbling, "
+                    "frequency sweep, CFD-DEM, analytical model) and the error-against-"
                     "run-time ladder, then write docs/reports/validation.md and "
                     "error-vs-runtime.md. Resumable: finished runs are reused.")
     ap.add_argument("--scenes", nargs="+", default=list(ALL_SCENES), choices=ALL_SCENES,
@@ -345,15 +354,13 @@ def main(argv: list[str] | None = None) -> int:
         f"records in {runs_dir / 'runs.json'}")
     if args.no_report:
         return 0
-    sys.path.insert(0, str(HERE))
-    import report  # noqa: E402  (tests/validation/report.py)
     report.write(out, args.report_dir, runs_dir)
     rc = 0 if all(r["done"] for r in records) else 1
     if not args.no_tests:
-        # the report's invariants (tests/validation/test_validation_report.py)
+        # the report's invariants (tests/validation/test_validation_report.py of the checkout)
         env = dict(_env(), VIBROBED_VALIDATION_REPORT_DIR=str(Path(args.report_dir).resolve()))
         t = subprocess.run([sys.executable, "-m", "pytest", "-q", "-m", "validation",
-                            "-p", "no:cacheprovider", str(HERE / "test_validation_report.py")],
+                            "-p", "no:cacheprovider", str(REPORT_TESTS)],
                            cwd=REPO, env=env)
         rc = rc or t.returncode
     return rc

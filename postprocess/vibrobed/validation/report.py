@@ -1,8 +1,12 @@
-# vibroBed validation report writer: turns runs.json of tests/validation/driver.py into
-# docs/reports/validation.md, validation.json, error-vs-runtime.md and their figures.
-# r, D_b, u_b, lambda_H, lambda_V come from each run's `vibrobed analyse` summary.json and the
-# model values from `vibrobed theory`; nothing here recomputes them.
-# License: GPL-3.0-or-later
+"""vibroBed validation report writer: turns runs.json of ``vibrobed.validation.driver`` into
+docs/reports/validation.md, validation.json, error-vs-runtime.md and their figures.
+
+r, D_b, u_b, lambda_H, lambda_V come from each run's ``vibrobed analyse`` summary.json and the
+model values from ``vibrobed theory``; nothing here recomputes them.  ``select`` picks the runs
+of each section once; each ``section_*`` function writes one section's lines.
+
+License: GPL-3.0-or-later
+"""
 from __future__ import annotations
 
 import json
@@ -12,6 +16,7 @@ import platform
 import shutil
 import subprocess
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -19,21 +24,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parent.parent
+from ..foamenv import repo_root
+from ..provenance import provenance_line
+from ..theory import PAPER_TABLE1
 
-# Paper Table 1, row 2 (glass 212-300 um, closest to the simulated 238 um) and Fig. 3.
-EXPERIMENT = {"D_b": 0.020, "D_b_sd": 0.003, "u_b": 0.31, "u_b_sd": 0.04,
-              "lambda_V": 0.062, "h_1c": 0.044, "r2T": 0.7, "r2T_band": (0.6, 0.8)}
-TABLE1 = [("glass 150-212 um, 2500", "17 ± 3", "0.29 ± 0.04", 0.29, 5.05, "43 ± 3", 35),
-          ("glass 212-300 um, 2500", "20 ± 3", "0.31 ± 0.04", 0.31, 4.98, "44 ± 4", 41),
-          ("glass 400-600 um, 2500", "20 ± 5", "0.30 ± 0.06", 0.31, 5.17, "41 ± 4", 41),
-          ("ceramic 400-600 um, 4100", "22 ± 5", "0.32 ± 0.05", 0.33, 5.05, "43 ± 3", 45),
-          ("ceramic 400-600 um, 6000", "23 ± 4", "0.33 ± 0.05", 0.34, 4.88, "46 ± 4", 47)]
+REPO = repo_root()
+
+# Paper Table 1, row 2 (glass 212-300 um, closest to the simulated 238 um), lambda_V and the
+# structured r(2T) band of Fig. 3 (read from the figure).
+_ROW2 = PAPER_TABLE1[1]
+EXPERIMENT = {"D_b": _ROW2["D_b"] / 1000, "D_b_sd": _ROW2["D_b_sd"] / 1000, "u_b": _ROW2["u_b"],
+              "u_b_sd": _ROW2["u_b_sd"], "lambda_V": 0.062, "h_1c": _ROW2["h_1c"] / 1000,
+              "r2T": 0.7, "r2T_band": (0.6, 0.8)}
 PAPER_FIG6 = {"SchaefferAlphaMax": "no alternating rows at any tried condition",
               "SrivastavaSundaresan": "rows only at U/Umf = 1.25, bubble size and spacing off",
               "GuoBoyce": "rows, D_b and spacing near the experiment (U/Umf = 1.37)"}
-# structure criterion (SPEC 5: r(2T) alone is not proof)
+# structure criterion (r(2T) alone is not proof: docs/physics.md, structure measure)
 ROWS_DR = 0.10          # r(2T) - r(T) at least this
 ROWS_PER_ROW = 2.0      # and at least this many bubbles per row on average
 ERROR_KEYS = ("D_b", "u_b", "lambda_V", "r2T")
@@ -279,7 +285,7 @@ def fig_models(rows: list[dict], path: Path) -> None:
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xticks(range(len(keys)), [lab for _, lab, _ in keys])
     ax.set_ylabel("simulation / experiment (0 = not found)")
-    ax.set_title(f"SPEC 3.4 models at {rows[0]['cell_mm']:g} mm vs Table 1 row 2" if rows else "")
+    ax.set_title(f"Frictional models at {rows[0]['cell_mm']:g} mm vs Table 1 row 2" if rows else "")
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -332,46 +338,27 @@ def fig_error(ladder: list[dict], th_pt: dict | None, dem: dict | None, path: Pa
 
 
 # ----------------------------------------------------------------------------- report
-def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
-    report_dir = Path(report_dir)
-    figdir = report_dir / "figures"
-    figdir.mkdir(parents=True, exist_ok=True)
-    prof = data["profile"]
-    ps = data["profile_settings"]
-    op = data.get("operating_point") or {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": "wen-yu",
-                                         "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25}
-    u_main, u_ss = op["U_Umf"], op["U_Umf_ss"]
-    mach = machine()
-    th = theory()
-    runs = data["runs"]
-    for r in runs:
-        r["m"] = metrics(r.get("summary"))
-        r["verdict"] = verdict(r["m"])
-        r["err_exp"], r["err_exp_parts"] = error_vs(r["m"], EXPERIMENT)
-        r["sim_per_clock"] = (r["clock_s"] / r["sim_time_s"]
-                              if r.get("clock_s") and r.get("sim_time_s") else None)
-    done = [r for r in runs if r["done"]]
-    ladder = [r for r in done if "ladder" in r["scenes"] or "fine" in r["scenes"]]
-    for model in {r["model"] for r in ladder}:
-        rs = [r for r in ladder if r["model"] == model]
-        finest = min(rs, key=lambda r: r["cell_mm"])
-        for r in rs:
-            r["finest_cell_mm"] = finest["cell_mm"]
-            r["err_fine"], r["err_fine_parts"] = error_vs(r["m"], finest["m"])
-    finest_cell = min(ps["cell_sizes"])
-    ref_cell = ps["reference_cell"]
-    # the analytical model as a point: Eq. 4 u_b* and lambda_V* = h_1c* + D_b at D_b = 20 mm
-    tv = th.get("values", {})
-    th_pt = None
-    if tv.get("u_b_star"):
-        e_u = rel_err(tv["u_b_star"], EXPERIMENT["u_b"])
-        e_l = rel_err(tv.get("lambda_V_star"), EXPERIMENT["lambda_V"])
-        th_pt = {"wall_s": max(th["wall_s"], 0.01), "err_exp": (e_u + e_l) / 2,
-                 "parts": {"u_b": e_u, "lambda_V": e_l}}
-    dem = next((r for r in done if r["kind"] == "dem"), None)
+# ----------------------------------------------------------------------------- selection
+@dataclass
+class Selection:
+    """The runs each section of the report uses, chosen once from runs.json."""
+    runs: list[dict]
+    done: list[dict]
+    ladder: list[dict]
+    model_rows: list[dict]
+    fig_rows: list[dict]
+    pairs: list[tuple[dict, dict]]
+    freq_runs: list[dict]
+    expl: list[dict]
+    dem: dict | None
+    u_main: float
+    u_ss: float
 
-    def find(model, cell, U=u_main, f=5.0, A=4.5e-3):
-        for r in done:
+    def find(self, model: str, cell: float, U: float | None = None, f: float = 5.0,
+             A: float = 4.5e-3) -> dict | None:
+        """The finished implicit-grad(P_f) two-fluid run of a model, cell, U/Umf, f and A."""
+        U = self.u_main if U is None else U
+        for r in self.done:
             if (r["kind"] == "tfm" and r["model"] == model and r["cell_mm"] == cell
                     and r["overrides"].get("friction.pressure_gradient", "implicit") == "implicit"
                     and abs(r["U_Umf"] - U) < 1e-9 and abs(r["frequency"] - f) < 1e-9
@@ -379,219 +366,300 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                 return r
         return None
 
-    # SPEC 3.4 table: every model at the ladder's finest cell and at each finer extra cell
-    table_cells = sorted({finest_cell, *ps.get("extra_cells", [])}, reverse=True)
-    specs = (("SchaefferAlphaMax", u_main), ("SrivastavaSundaresan", u_ss),
-             ("SrivastavaSundaresan", u_main), ("GuoBoyce", u_main))
-    model_rows = [x for c in table_cells for x in (find(mo, c, U=u) for mo, u in specs) if x]
-    if not model_rows:          # nothing at the finest sizes yet: the finest that finished
+    @property
+    def free(self) -> dict | None:
+        return self.pairs[0][0] if self.pairs else None      # the finest pair
+
+    @property
+    def vib(self) -> dict | None:
+        return self.pairs[0][1] if self.pairs else None
+
+
+def _score(runs: list[dict]) -> None:
+    """Metrics, verdict and error against the experiment of every run (in place)."""
+    for r in runs:
+        r["m"] = metrics(r.get("summary"))
+        r["verdict"] = verdict(r["m"])
+        r["err_exp"], r["err_exp_parts"] = error_vs(r["m"], EXPERIMENT)
+        r["sim_per_clock"] = (r["clock_s"] / r["sim_time_s"]
+                              if r.get("clock_s") and r.get("sim_time_s") else None)
+
+
+def _score_ladder(ladder: list[dict]) -> None:
+    """Error of each ladder run against its model's finest run (in place)."""
+    for model in {r["model"] for r in ladder}:
+        rs = [r for r in ladder if r["model"] == model]
+        finest = min(rs, key=lambda r: r["cell_mm"])
+        for r in rs:
+            r["finest_cell_mm"] = finest["cell_mm"]
+            r["err_fine"], r["err_fine_parts"] = error_vs(r["m"], finest["m"])
+
+
+def select(runs: list[dict], ps: dict, op: dict) -> Selection:
+    """Score the runs and pick those of each section."""
+    _score(runs)
+    done = [r for r in runs if r["done"]]
+    ladder = [r for r in done if "ladder" in r["scenes"] or "fine" in r["scenes"]]
+    _score_ladder(ladder)
+    sel = Selection(runs, done, ladder, [], [], [], [], [r for r in runs if "explicit" in r["scenes"]],
+                    next((r for r in done if r["kind"] == "dem"), None), op["U_Umf"], op["U_Umf_ss"])
+    # the frictional-model table: every model at the ladder's finest cell and each finer extra cell
+    table_cells = sorted({min(ps["cell_sizes"]), *ps.get("extra_cells", [])}, reverse=True)
+    specs = (("SchaefferAlphaMax", sel.u_main), ("SrivastavaSundaresan", sel.u_ss),
+             ("SrivastavaSundaresan", sel.u_main), ("GuoBoyce", sel.u_main))
+    sel.model_rows = [x for c in table_cells for x in (sel.find(mo, c, U=u) for mo, u in specs) if x]
+    if not sel.model_rows:          # nothing at the finest sizes yet: the finest that finished
         for mo, u in specs:
-            x = next((find(mo, c, U=u) for c in sorted(ps["cell_sizes"]) if find(mo, c, U=u)),
-                     None)
+            x = next((sel.find(mo, c, U=u) for c in sorted(ps["cell_sizes"])
+                      if sel.find(mo, c, U=u)), None)
             if x:
-                model_rows.append(x)
-    common = [c for c in sorted(table_cells) if all(find(mo, c) for mo, u in specs if u == u_main)]
-    fig_cell = common[0] if common else (model_rows[0]["cell_mm"] if model_rows else None)
-    fig_rows = [r for r in model_rows if r["cell_mm"] == fig_cell]
-    pairs = []
+                sel.model_rows.append(x)
+    common = [c for c in sorted(table_cells)
+              if all(sel.find(mo, c) for mo, u in specs if u == sel.u_main)]
+    fig_cell = common[0] if common else (sel.model_rows[0]["cell_mm"] if sel.model_rows else None)
+    sel.fig_rows = [r for r in sel.model_rows if r["cell_mm"] == fig_cell]
     for c in sorted({r["cell_mm"] for r in done if "free" in r["scenes"]}):
-        fr, vb = find("GuoBoyce", c, A=0.0), find("GuoBoyce", c)
+        fr, vb = sel.find("GuoBoyce", c, A=0.0), sel.find("GuoBoyce", c)
         if fr and vb:
-            pairs.append((fr, vb))
-    free, vib = pairs[0] if pairs else (None, None)     # the finest pair
-    figs = {}
-    if fig_rows:
-        fig_models(fig_rows, figdir / "validation-models.png")
-        figs["models"] = "figures/validation-models.png"
-    if pairs:
-        fig_fig4b(pairs, figdir / "validation-fig4b.png")
-        figs["fig4b"] = "figures/validation-fig4b.png"
+            sel.pairs.append((fr, vb))
     # the sweep: its own runs plus the 5 Hz GuoBoyce run (ladder / fine) at the same cell sizes
-    freq_runs = [r for r in done if "frequency" in r["scenes"]]
-    for c in sorted({r["cell_mm"] for r in freq_runs}):
-        five = find("GuoBoyce", c)
-        if five and five not in freq_runs:
-            freq_runs.append(five)
-    fcell = ps.get("frequency_cell", ref_cell)
-    freq = fig_frequency(freq_runs, th, figdir / "validation-frequency.png", fcell, u_main)
+    sel.freq_runs = [r for r in done if "frequency" in r["scenes"]]
+    for c in sorted({r["cell_mm"] for r in sel.freq_runs}):
+        five = sel.find("GuoBoyce", c)
+        if five and five not in sel.freq_runs:
+            sel.freq_runs.append(five)
+    return sel
+
+
+def theory_point(th: dict) -> dict | None:
+    """The analytical model as a point: Eq. 4 u_b* and lambda_V* = h_1c* + D_b at D_b = 20 mm."""
+    tv = th.get("values", {})
+    if not tv.get("u_b_star"):
+        return None
+    e_u = rel_err(tv["u_b_star"], EXPERIMENT["u_b"])
+    e_l = rel_err(tv.get("lambda_V_star"), EXPERIMENT["lambda_V"])
+    return {"wall_s": max(th["wall_s"], 0.01), "err_exp": (e_u + e_l) / 2,
+            "parts": {"u_b": e_u, "lambda_V": e_l}}
+
+
+def _copy_snapshot(r: dict, figdir: Path) -> str | None:
+    """Copy a run's analysis snapshots.png into the report's figures; its relative path."""
+    snap = Path(r["analysis_dir"]) / "snapshots.png"
+    if not snap.is_file():
+        return None
+    tag = r["name"].replace(".", "p")
+    shutil.copy(snap, figdir / f"snapshots-{tag}.png")
+    return f"figures/snapshots-{tag}.png"
+
+
+def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
+                 figdir: Path) -> tuple[dict[str, str], dict | None]:
+    """Every figure of both reports; the figures' relative paths and the frequency sweep."""
+    figs: dict[str, str] = {}
+    if sel.fig_rows:
+        fig_models(sel.fig_rows, figdir / "validation-models.png")
+        figs["models"] = "figures/validation-models.png"
+    if sel.pairs:
+        fig_fig4b(sel.pairs, figdir / "validation-fig4b.png")
+        figs["fig4b"] = "figures/validation-fig4b.png"
+    fcell = ps.get("frequency_cell", ps["reference_cell"])
+    freq = fig_frequency(sel.freq_runs, th, figdir / "validation-frequency.png", fcell, sel.u_main)
     if freq:
         figs["frequency"] = "figures/validation-frequency.png"
-    for r in model_rows + [x for x in (free, dem) if x]:
-        snap = Path(r["analysis_dir"]) / "snapshots.png"
-        if snap.is_file():
-            tag = r["name"].replace(".", "p")
-            shutil.copy(snap, figdir / f"snapshots-{tag}.png")
-            r["snapshot_figure"] = f"figures/snapshots-{tag}.png"
-    if ladder:
-        fig_error(ladder, th_pt, dem, figdir / "error-vs-runtime.png")
+    for r in sel.model_rows + [x for x in (sel.free, sel.dem) if x]:
+        rel = _copy_snapshot(r, figdir)
+        if rel:
+            r["snapshot_figure"] = rel
+    if sel.ladder:
+        fig_error(sel.ladder, th_pt, sel.dem, figdir / "error-vs-runtime.png")
         figs["error"] = "figures/error-vs-runtime.png"
+    return figs, freq
 
-    cmd = "bin/vibrobed-validate" + (" --quick" if prof == "quick" else "")
-    notes = HERE / f"notes-{prof}.md"
-    L: list[str] = []
-    L += ["<!-- vibroBed validation report, generated by bin/vibrobed-validate "
-          "(tests/validation/report.py). License: GPL-3.0-or-later -->",
-          "# Validation against the paper (PNAS 2021)", "",
-          f"**Profile: `{prof}`** — ladder cell sizes {', '.join(f'{c:g}' for c in ps['cell_sizes'])} mm"
-          + (f" + {', '.join(f'{c:g}' for c in ps.get('extra_cells', []))} mm (scene `fine`)"
-             if ps.get("extra_cells") else "") + ", "
-          f"{ps['end_periods']:g} periods simulated ({ps['end_periods'] / 5:g} s at 5 Hz), "
-          f"first {ps['spin_up_periods']:g} periods not correlated; 2D bed 0.20 × 0.35 m, "
-          "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, phi = 28.5°, 1 rank per run. "
-          + _operating_point_text(op)
-          + (" This is the **quick ladder** for a shared 2-core machine: short runs, coarse "
-             "meshes (a 20 mm bubble would be 2–5 cells wide), few correlated pairs — read every number below "
-             "as a coarse-mesh, short-time result." if prof == "quick" else ""), "",
-          f"Regenerate: `source etc/bashrc && {cmd}` (finished runs are reused; "
-          "`--no-run` rewrites the report only). Full ladder: `bin/vibrobed-validate` "
-          "(see docs/commands/vibrobed-validate.md).", "",
-          f"Machine: {mach['nproc']} cores, {mach['cpu_model']}, load average at report time "
-          f"{', '.join(f'{x:.1f}' for x in mach['load_average'])} (shared with other sessions: "
-          "wall times are inflated and vary). "
-          f"Commit `{mach['commit']}` ({mach['dirty_files']} uncommitted files in the tree). "
-          f"Date {mach['date']}.", "",
-          f"Structure criterion (SPEC §5): **rows** when r(2T) − r(T) ≥ {ROWS_DR} *and* "
-          f"≥ {ROWS_PER_ROW:g} bubbles per row on average; **no bubbles** when fewer than 0.5 "
-          "bubbles per frame are found (gas fraction > 0.8); otherwise **no rows**. "
-          "Experiment (Table 1 row 2, 212–300 µm): D_b = 20 ± 3 mm, u_b = 0.31 ± 0.04 m/s, "
-          "λ_V ≈ 62 mm, h_1,c = 44 mm; structured r(2T) ≈ 0.6–0.8 (Fig. 3, read from the figure: "
-          "the text gives no number), free bubbling about an order of magnitude lower (Fig. 4B).",
-          ""]
-    L += ["## 1. Frictional models at the SPEC §3.4 conditions (paper Fig. 6)", "",
-          "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm | "
-          "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | verdict | "
-          "paper (Fig. 6) | wall s |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in model_rows:
+
+# ----------------------------------------------------------------------------- validation.md
+def _dr(m: dict) -> float | None:
+    """r(2T) - r(T), None when either is missing."""
+    return (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) else None
+
+
+def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str) -> list[str]:
+    return ["<!-- vibroBed validation report, generated by bin/vibrobed-validate "
+            "(vibrobed.validation.report). License: GPL-3.0-or-later -->",
+            provenance_line(),
+            "# Validation against the paper (PNAS 2021)", "",
+            f"**Profile: `{prof}`** — ladder cell sizes {', '.join(f'{c:g}' for c in ps['cell_sizes'])} mm"
+            + (f" + {', '.join(f'{c:g}' for c in ps.get('extra_cells', []))} mm (scene `fine`)"
+               if ps.get("extra_cells") else "") + ", "
+            f"{ps['end_periods']:g} periods simulated ({ps['end_periods'] / 5:g} s at 5 Hz), "
+            f"first {ps['spin_up_periods']:g} periods not correlated; 2D bed 0.20 × 0.35 m, "
+            "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, phi = 28.5°, 1 rank per run. "
+            + _operating_point_text(op)
+            + (" This is the **quick ladder** for a shared 2-core machine: short runs, coarse "
+               "meshes (a 20 mm bubble would be 2–5 cells wide), few correlated pairs — read every number below "
+               "as a coarse-mesh, short-time result." if prof == "quick" else ""), "",
+            f"Regenerate: `source etc/bashrc && {cmd}` (finished runs are reused; "
+            "`--no-run` rewrites the report only). Full ladder: `bin/vibrobed-validate` "
+            "(see docs/commands/vibrobed-validate.md).", "",
+            f"Machine: {mach['nproc']} cores, {mach['cpu_model']}, load average at report time "
+            f"{', '.join(f'{x:.1f}' for x in mach['load_average'])} (shared with other sessions: "
+            "wall times are inflated and vary). "
+            f"Commit `{mach['commit']}` ({mach['dirty_files']} uncommitted files in the tree). "
+            f"Date {mach['date']}.", "",
+            f"Structure criterion (docs/physics.md, structure measure): **rows** when "
+            f"r(2T) − r(T) ≥ {ROWS_DR} *and* "
+            f"≥ {ROWS_PER_ROW:g} bubbles per row on average; **no bubbles** when fewer than 0.5 "
+            "bubbles per frame are found (gas fraction > 0.8); otherwise **no rows**. "
+            "Experiment (Table 1 row 2, 212–300 µm): D_b = 20 ± 3 mm, u_b = 0.31 ± 0.04 m/s, "
+            "λ_V ≈ 62 mm, h_1,c = 44 mm; structured r(2T) ≈ 0.6–0.8 (Fig. 3, read from the figure: "
+            "the text gives no number), free bubbling about an order of magnitude lower (Fig. 4B).",
+            ""]
+
+
+def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
+    L = ["## 1. Frictional models at the paper's Fig. 6 conditions", "",
+         "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm | "
+         "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | verdict | "
+         "paper (Fig. 6) | wall s |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sel.model_rows:
         m = r["m"]
-        dr = (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) else None
-        paper = PAPER_FIG6.get(r["model"], "")
         L.append(f"| {run_label(r)} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
-                 f"{_f(m['r1T'], 1, 3, sd=m['r1T_sd'])} | {_f(dr, 1, 3)} | "
+                 f"{_f(m['r1T'], 1, 3, sd=m['r1T_sd'])} | {_f(_dr(m), 1, 3)} | "
                  f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} (n={m['D_b_n'] or 0}) | "
                  f"{_f(m['u_b'], 1, 2, m['u_b_sd'])} | {_f(m['lambda_H'], 1e3, 1)} | "
                  f"{_f(m['lambda_V'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
                  f"{_f(m['per_frame'], 1, 1)} | {_f(m.get('D_b_at_0.7'), 1e3, 1)} / "
-                 f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | **{r['verdict']}** | {paper} | "
-                 f"{_f(r['clock_s'], 1, 0)} |")
+                 f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | **{r['verdict']}** | "
+                 f"{PAPER_FIG6.get(r['model'], '')} | {_f(r['clock_s'], 1, 0)} |")
     L += ["| experiment, Table 1 row 2 | ≈0.6–0.8 | - | - | 20 ± 3 | 0.31 ± 0.04 | - | ≈62 | - | "
           "- | - | rows | | |", ""]
     if "models" in figs:
         L += [f"![models]({figs['models']})", ""]
-    for r in model_rows:
+    for r in sel.model_rows:
         if r.get("snapshot_figure"):
             L += [f"Snapshots {run_label(r)}: ![snap]({r['snapshot_figure']})", ""]
-    L += ["## 2. Free bubbling vs vibration (paper Fig. 4B)", ""]
-    for fr, vb in pairs:
+    return L
+
+
+def section_free(sel: Selection, figs: dict[str, str]) -> list[str]:
+    L = ["## 2. Free bubbling vs vibration (paper Fig. 4B)", ""]
+    for fr, vb in sel.pairs:
         rf, rv = fr["m"]["r2T"], vb["m"]["r2T"]
         ratio = (rv / rf) if (rf and rv and rf > 0) else None
-        L += [f"GuoBoyce, {fr['cell_mm']:g} mm, U/Umf {u_main:g}: vibrated r(2T) = "
+        L += [f"GuoBoyce, {fr['cell_mm']:g} mm, U/Umf {sel.u_main:g}: vibrated r(2T) = "
               f"{_f(rv, 1, 3, sd=vb['m']['r2T_sd'])}, r(T) = {_f(vb['m']['r1T'], 1, 3)}; free bubbling r(2T) = "
               f"{_f(rf, 1, 3, sd=fr['m']['r2T_sd'])}, r(T) = {_f(fr['m']['r1T'], 1, 3)}; ratio vibrated/free = "
               f"{_f(ratio)} (paper: ≈ 10). D_b free {_f(fr['m']['D_b'], 1e3, 1)} mm, vibrated "
               f"{_f(vb['m']['D_b'], 1e3, 1)} mm; bubbles/frame free {_f(fr['m']['per_frame'], 1, 1)}, "
               f"vibrated {_f(vb['m']['per_frame'], 1, 1)}; verdicts free **{fr['verdict']}**, "
               f"vibrated **{vb['verdict']}**.", ""]
-    if pairs:
-        L += [f"![fig4b]({figs['fig4b']})", ""]
-        if free.get("snapshot_figure"):
-            L += [f"Snapshots, free bubbling {free['cell_mm']:g} mm: "
-                  f"![snap]({free['snapshot_figure']})", ""]
-    else:
-        L += ["(free-bubbling or vibrated run missing)", ""]
-    L += ["## 3. Frequency sweep (paper Fig. 3A)", ""]
-    if freq:
-        L += ["| f Hz | periods | r(2T) | r(T) | r(2T)−r(T) | verdict | D_b mm | bubbles/frame | "
-              "wall s |", "|---|---|---|---|---|---|---|---|---|"]
-        for r in sorted(freq_runs,
-                        key=lambda r: (-r["cell_mm"], r["frequency"])):
-            L.append(f"| {r['frequency']:g} ({r['cell_mm']:g} mm) | {r['end_periods']:g} | "
-                     f"{_f(r['m']['r2T'], 1, 3, sd=r['m']['r2T_sd'])} | "
-                     f"{_f(r['m']['r1T'], 1, 3)} | "
-                     f"{_f((r['m']['r2T'] - r['m']['r1T']) if r['m']['r2T'] is not None and r['m']['r1T'] is not None else None, 1, 3)} | "
-                     f"{r['verdict']} | {_f(r['m']['D_b'], 1e3, 1)} | "
-                     f"{_f(r['m']['per_frame'], 1, 1)} | "
-                     f"{_f(r['clock_s'], 1, 0)} |")
-        for c, sw in freq["other_cells"].items():
-            L += ["", f"At {c} mm: peak of r(2T) at {sw['peak_frequency']} Hz "
-                  f"(r = {_f(sw['peak_r2T'], 1, 3)}); verdicts {', '.join(sw['verdicts'])}."]
-        L += ["", f"Primary sweep ({freq['cell_mm']:g} mm): peak of r(2T) at "
-              f"**{freq['peak_frequency']} Hz** (r = {_f(freq['peak_r2T'], 1, 3)}) "
-              f"on a {len(freq['frequencies'])}-point grid; paper optimum 5 Hz; analytical f_r* "
-              f"(Eq. 1, h0 = 0.1 m) = {_f(freq['f_r_star_bed'])} Hz, f_r,c* (Eq. 2, h_1,c = 44 mm) "
-              f"= {_f(freq['f_rc_star'])} Hz.", ""]
-        if "frequency" in figs:
-            L += [f"![frequency]({figs['frequency']})", ""]
-    else:
-        L += ["(no frequency runs finished)", ""]
-    expl = [r for r in runs if "explicit" in r["scenes"]]
-    if expl:
-        L += ["## 3b. Explicit strain-rate part of ∇P_f (SPEC §3.3 end; issue: solver option "
-              "`frictionalPressureGradient explicit`)", "",
-              "| run | ∇P_f | r(2T) | r(T) | r(2T)−r(T) | D_b mm | u_b m/s | λ_H mm | "
-              "bubbles/row | verdict | wall s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-        for r in expl:
-            base = find(r["model"], r["cell_mm"])
-            for lab, x in (("implicit (pPrime ∇α)", base), ("explicit", r)):
-                if x is None:
-                    continue
-                if not x["done"]:
-                    L.append(f"| {run_label(x)} | {lab} | stopped at t = "
-                             f"{_f(x.get('sim_time_s'), 1, 3)} s of {x['end_periods'] * 0.2:g} s "
-                             f"({x.get('time_steps') or 0} steps): {_stop_reason(x['case'])} | "
-                             f"- | - | - | - | - | - | - | {_f(x.get('clock_s'), 1, 0)} |")
-                    continue
-                m = x["m"]
-                dr = (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) \
-                    else None
-                L.append(f"| {run_label(x)} | {lab} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
-                         f"{_f(m['r1T'], 1, 3)} | {_f(dr, 1, 3)} | "
-                         f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} | {_f(m['u_b'])} | "
-                         f"{_f(m['lambda_H'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
-                         f"{x['verdict']} | {_f(x['clock_s'], 1, 0)} |")
-            snap = Path(r["analysis_dir"]) / "snapshots.png"
-            if snap.is_file():
-                tag = r["name"].replace(".", "p")
-                shutil.copy(snap, figdir / f"snapshots-{tag}.png")
-                L += ["", f"Snapshots, explicit ∇P_f: ![snap](figures/snapshots-{tag}.png)"]
-        L += [""]
-    L += ["## 4. CFD-DEM, reduced tutorial (tutorials/vibratedCfdDemFoam/vibratedBed2D)", ""]
-    if dem:
-        m = dem["m"]
-        L += ["40 × 80 × 4 mm slab, 3444 parcels (238 µm coarse-grained ×4), 5 Hz, A = 8 mm, "
-              "U = 0.0895 m/s (1.39 × the Ergun Umf at voidage 0.42), 0.8 s, 2 ranks, generated "
-              "from its params.toml — a much smaller bed than the paper's Fig. 5.", "",
-              f"r(2T) = {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])}, r(T) = {_f(m['r1T'], 1, 3, sd=m['r1T_sd'])}, "
-              f"D_b = {_f(m['D_b'], 1e3, 1)} mm, u_b = {_f(m['u_b'])} m/s, "
-              f"λ_H = {_f(m['lambda_H'], 1e3, 1)} mm, λ_V = {_f(m['lambda_V'], 1e3, 1)} mm, "
-              f"bubbles/frame = {_f(m['per_frame'], 1, 1)}; verdict **{dem['verdict']}**; "
-              f"solver wall {_f(dem['clock_s'], 1, 0)} s.", ""]
-        if dem.get("snapshot_figure"):
-            L += [f"![dem]({dem['snapshot_figure']})", ""]
-    else:
-        L += ["Not run in this report (scene `dem` not finished: it needs both cores for "
-              "≈ 10 min; `bin/vibrobed-validate --quick --scenes dem` adds it).", ""]
-    L += ["## 5. Analytical model, Table 1 (`vibrobed theory --table1`)", "", "```",
-          th["table1_text"], "```", "",
-          "Paper Table 1 (model columns): " + "; ".join(
-              f"{t[0]}: u_b* {t[3]}, f_r,c* {t[4]}, h_1,c* {t[6]}" for t in TABLE1) + ".", ""]
+    if not sel.pairs:
+        return L + ["(free-bubbling or vibrated run missing)", ""]
+    L += [f"![fig4b]({figs['fig4b']})", ""]
+    if sel.free.get("snapshot_figure"):
+        L += [f"Snapshots, free bubbling {sel.free['cell_mm']:g} mm: "
+              f"![snap]({sel.free['snapshot_figure']})", ""]
+    return L
+
+
+def section_frequency(sel: Selection, freq: dict | None, figs: dict[str, str]) -> list[str]:
+    L = ["## 3. Frequency sweep (paper Fig. 3A)", ""]
+    if not freq:
+        return L + ["(no frequency runs finished)", ""]
+    L += ["| f Hz | periods | r(2T) | r(T) | r(2T)−r(T) | verdict | D_b mm | bubbles/frame | "
+          "wall s |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(sel.freq_runs, key=lambda r: (-r["cell_mm"], r["frequency"])):
+        L.append(f"| {r['frequency']:g} ({r['cell_mm']:g} mm) | {r['end_periods']:g} | "
+                 f"{_f(r['m']['r2T'], 1, 3, sd=r['m']['r2T_sd'])} | "
+                 f"{_f(r['m']['r1T'], 1, 3)} | {_f(_dr(r['m']), 1, 3)} | "
+                 f"{r['verdict']} | {_f(r['m']['D_b'], 1e3, 1)} | "
+                 f"{_f(r['m']['per_frame'], 1, 1)} | {_f(r['clock_s'], 1, 0)} |")
+    for c, sw in freq["other_cells"].items():
+        L += ["", f"At {c} mm: peak of r(2T) at {sw['peak_frequency']} Hz "
+              f"(r = {_f(sw['peak_r2T'], 1, 3)}); verdicts {', '.join(sw['verdicts'])}."]
+    L += ["", f"Primary sweep ({freq['cell_mm']:g} mm): peak of r(2T) at "
+          f"**{freq['peak_frequency']} Hz** (r = {_f(freq['peak_r2T'], 1, 3)}) "
+          f"on a {len(freq['frequencies'])}-point grid; paper optimum 5 Hz; analytical f_r* "
+          f"(Eq. 1, h0 = 0.1 m) = {_f(freq['f_r_star_bed'])} Hz, f_r,c* (Eq. 2, h_1,c = 44 mm) "
+          f"= {_f(freq['f_rc_star'])} Hz.", ""]
+    if "frequency" in figs:
+        L += [f"![frequency]({figs['frequency']})", ""]
+    return L
+
+
+def _explicit_row(label: str, x: dict) -> str:
+    if not x["done"]:
+        return (f"| {run_label(x)} | {label} | stopped at t = "
+                f"{_f(x.get('sim_time_s'), 1, 3)} s of {x['end_periods'] * 0.2:g} s "
+                f"({x.get('time_steps') or 0} steps): {_stop_reason(x['case'])} | "
+                f"- | - | - | - | - | - | - | {_f(x.get('clock_s'), 1, 0)} |")
+    m = x["m"]
+    return (f"| {run_label(x)} | {label} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
+            f"{_f(m['r1T'], 1, 3)} | {_f(_dr(m), 1, 3)} | "
+            f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} | {_f(m['u_b'])} | "
+            f"{_f(m['lambda_H'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
+            f"{x['verdict']} | {_f(x['clock_s'], 1, 0)} |")
+
+
+def section_explicit(sel: Selection, figdir: Path) -> list[str]:
+    if not sel.expl:
+        return []
+    L = ["## 3b. Explicit strain-rate part of ∇P_f (solver option "
+         "`frictionalPressureGradient explicit`)", "",
+         "| run | ∇P_f | r(2T) | r(T) | r(2T)−r(T) | D_b mm | u_b m/s | λ_H mm | "
+         "bubbles/row | verdict | wall s |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sel.expl:
+        base = sel.find(r["model"], r["cell_mm"])
+        L += [_explicit_row(lab, x) for lab, x in (("implicit (pPrime ∇α)", base), ("explicit", r))
+              if x is not None]
+        rel = _copy_snapshot(r, figdir)
+        if rel:
+            L += ["", f"Snapshots, explicit ∇P_f: ![snap]({rel})"]
+    return L + [""]
+
+
+def section_dem(dem: dict | None) -> list[str]:
+    L = ["## 4. CFD-DEM, reduced tutorial (tutorials/vibratedCfdDemFoam/vibratedBed2D)", ""]
+    if not dem:
+        return L + ["Not run in this report (scene `dem` not finished: it needs both cores for "
+                    "≈ 10 min; `bin/vibrobed-validate --quick --scenes dem` adds it).", ""]
+    m = dem["m"]
+    L += ["40 × 80 × 4 mm slab, 3444 parcels (238 µm coarse-grained ×4), 5 Hz, A = 8 mm, "
+          "U = 0.0895 m/s (1.39 × the Ergun Umf at voidage 0.42), 0.8 s, 2 ranks, generated "
+          "from its params.toml — a much smaller bed than the paper's Fig. 5.", "",
+          f"r(2T) = {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])}, r(T) = {_f(m['r1T'], 1, 3, sd=m['r1T_sd'])}, "
+          f"D_b = {_f(m['D_b'], 1e3, 1)} mm, u_b = {_f(m['u_b'])} m/s, "
+          f"λ_H = {_f(m['lambda_H'], 1e3, 1)} mm, λ_V = {_f(m['lambda_V'], 1e3, 1)} mm, "
+          f"bubbles/frame = {_f(m['per_frame'], 1, 1)}; verdict **{dem['verdict']}**; "
+          f"solver wall {_f(dem['clock_s'], 1, 0)} s.", ""]
+    if dem.get("snapshot_figure"):
+        L += [f"![dem]({dem['snapshot_figure']})", ""]
+    return L
+
+
+def section_theory(th: dict) -> list[str]:
+    tv = th.get("values", {})
+    L = ["## 5. Analytical model, Table 1 (`vibrobed theory --table1`)", "", "```",
+         th["table1_text"], "```", "",
+         "Paper Table 1 (model columns): " + "; ".join(
+             f"{t['particles']}: u_b* {t['u_b_star']}, f_r,c* {t['f_rc_star']}, "
+             f"h_1,c* {t['h_1c_star']}" for t in PAPER_TABLE1) + ".", ""]
     if tv:
         L += [f"At D_b = 20 mm: u_b* = {_f(tv.get('u_b_star'), 1, 3)} m/s (exp. 0.31), "
               f"h_1,c* = {_f(tv.get('h_1c_star'), 1e3, 1)} mm (exp. 44), λ_V* = "
               f"{_f(tv.get('lambda_V_star'), 1e3, 1)} mm (exp. ≈ 62), f_r* (h0 = 0.1 m) = "
               f"{_f(tv.get('f_r_star_bed'))} Hz, f_r,c* (h_1,c = 44 mm) = {_f(tv.get('f_rc_star'))} Hz.",
               ""]
-    L += ["## 6. Where the toolkit matches the paper and where it does not", ""]
-    L += _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss)
-    if notes.is_file():
-        L += ["", "## 7. Notes and figure descriptions (tests/validation/" + notes.name + ")", "",
-              notes.read_text().strip(), ""]
-    L += ["", "## All runs", "",
-          "Solver build = modification time (UTC) of the solver executable when the run started.",
-          "",
-          "| run | scenes | cells | simulated s | solver clock s | "
-          "cpu s | clock s per simulated s | finished | solver build | done |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+    return L
+
+
+def section_runs(runs: list[dict]) -> list[str]:
+    L = ["", "## All runs", "",
+         "Solver build = modification time (UTC) of the solver executable when the run started.",
+         "",
+         "| run | scenes | cells | simulated s | solver clock s | "
+         "cpu s | clock s per simulated s | finished | solver build | done |",
+         "|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         cells = (r.get("resolved") or {}).get("cells")
         L.append(f"| {r['name']} | {','.join(r['scenes'])} | {cells if cells else '-'} | "
@@ -599,64 +667,112 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
                  f"{_f(r.get('cpu_s'), 1, 0)} | {_f(r.get('sim_per_clock'), 1, 0)} | "
                  f"{r.get('finished') or '-'} | {r.get('solver_build') or '-'} | "
                  f"{'yes' if r['done'] else 'no'} |")
-    (report_dir / "validation.md").write_text("\n".join(L) + "\n")
+    return L
 
-    # ---- error vs run time
-    E: list[str] = ["<!-- vibroBed error-against-run-time report, generated by "
-                    "bin/vibrobed-validate (tests/validation/report.py). "
-                    "License: GPL-3.0-or-later -->",
-                    "# Error against run time", "",
-                    f"**Profile `{prof}`**: scene = SPEC §3.4 conditions (the §1 operating point "
-                    f"at U/Umf {u_main:g} (paper 1.37; see validation.md for the mapping), so the "
-                    "ladder shares its runs with the model "
-                    f"comparison), {ps['end_periods']:g} periods, spin-up {ps['spin_up_periods']:g}, "
-                    f"1 rank per run, two runs at a time under `nice -n 10` on {mach['nproc']} shared "
-                    f"cores ({mach['cpu_model']}), commit `{mach['commit']}`. Wall time = the "
-                    "solver log's last ClockTime (ExecutionTime = CPU in the cpu column); the load "
-                    "of other sessions (load average ≈ 6–7) inflates clock times ≈ 3–4× over CPU.",
-                    "",
-                    "Error against the experiment: E_exp = mean of |x − x_exp|/x_exp over D_b "
-                    "(20 mm), u_b (0.31 m/s), λ_V (62 mm) and r(2T) (0.7, the middle of the "
-                    "paper's 0.6–0.8); a quantity the analysis did not find counts as 100 %. "
-                    "Against the finest run: E_fine, the same mean with the model's finest run "
-                    "as reference. The analytical model's point uses u_b* and λ_V* = h_1,c* + D_b "
-                    "at the measured D_b = 20 mm (it cannot predict D_b or r).", "",
-                    "| model | cell mm | cells | sim s | clock s | cpu s | clock s / sim s | "
-                    "r(2T) | r(T) | D_b mm | u_b m/s | λ_V mm | verdict | E_exp | E_fine |",
-                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in sorted(ladder, key=lambda r: (r["model"], -r["cell_mm"])):
+
+def notes_file(kind: str, profile: str) -> Path:
+    """Hand-written notes beside the reports: docs/reports/notes-<profile>.md (validation) and
+    notes-error-<profile>.md (error against run time)."""
+    return REPO / "docs" / "reports" / (f"notes-{profile}.md" if kind == "validation"
+                                        else f"notes-error-{profile}.md")
+
+
+# ----------------------------------------------------------------------------- error-vs-runtime.md
+def error_header(prof: str, ps: dict, u_main: float, mach: dict) -> list[str]:
+    return ["<!-- vibroBed error-against-run-time report, generated by "
+            "bin/vibrobed-validate (vibrobed.validation.report). "
+            "License: GPL-3.0-or-later -->",
+            provenance_line(),
+            "# Error against run time", "",
+            f"**Profile `{prof}`**: scene = the paper's Fig. 6 conditions (the validation operating "
+            f"point at U/Umf {u_main:g} (paper 1.37; see validation.md for the mapping), so the "
+            "ladder shares its runs with the model "
+            f"comparison), {ps['end_periods']:g} periods, spin-up {ps['spin_up_periods']:g}, "
+            f"1 rank per run, two runs at a time under `nice -n 10` on {mach['nproc']} shared "
+            f"cores ({mach['cpu_model']}), commit `{mach['commit']}`. Wall time = the "
+            "solver log's last ClockTime (ExecutionTime = CPU in the cpu column); the load "
+            "of other sessions (load average ≈ 6–7) inflates clock times ≈ 3–4× over CPU.",
+            "",
+            "Error against the experiment: E_exp = mean of |x − x_exp|/x_exp over D_b "
+            "(20 mm), u_b (0.31 m/s), λ_V (62 mm) and r(2T) (0.7, the middle of the "
+            "paper's 0.6–0.8); a quantity the analysis did not find counts as 100 %. "
+            "Against the finest run: E_fine, the same mean with the model's finest run "
+            "as reference. The analytical model's point uses u_b* and λ_V* = h_1,c* + D_b "
+            "at the measured D_b = 20 mm (it cannot predict D_b or r).", ""]
+
+
+def error_table(sel: Selection, th_pt: dict | None, tv: dict) -> list[str]:
+    E = ["| model | cell mm | cells | sim s | clock s | cpu s | clock s / sim s | "
+         "r(2T) | r(T) | D_b mm | u_b m/s | λ_V mm | verdict | E_exp | E_fine |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(sel.ladder, key=lambda r: (r["model"], -r["cell_mm"])):
         m = r["m"]
         cells = (r.get("resolved") or {}).get("cells")
         E.append(f"| {r['model']} | {r['cell_mm']:g} | {cells} | {_f(r['sim_time_s'], 1, 2)} | "
                  f"{_f(r['clock_s'], 1, 0)} | {_f(r['cpu_s'], 1, 0)} | "
                  f"{_f(r['sim_per_clock'], 1, 0)} | {_f(m['r2T'], 1, 3)} | {_f(m['r1T'], 1, 3)} | "
                  f"{_f(m['D_b'], 1e3, 1)} | {_f(m['u_b'])} | {_f(m['lambda_V'], 1e3, 1)} | "
-                 f"{r['verdict']} | {r['err_exp'] * 100:.0f} % | "
-                 f"{_fine(r)} |")
+                 f"{r['verdict']} | {r['err_exp'] * 100:.0f} % | {_fine(r)} |")
     if th_pt:
         E.append(f"| analytical (Eqs. 4–6) | - | - | - | {th_pt['wall_s']:.2f} | - | - | - | - | "
                  f"(input 20) | {_f(tv.get('u_b_star'), 1, 3)} | {_f(tv.get('lambda_V_star'), 1e3, 1)} "
                  f"| - | {th_pt['err_exp'] * 100:.0f} % | - |")
+    dem = sel.dem
     if dem:
         E.append(f"| CFD-DEM tutorial | 4 | 200 | {_f(dem.get('sim_time_s'), 1, 2)} | "
                  f"{_f(dem.get('clock_s'), 1, 0)} | {_f(dem.get('cpu_s'), 1, 0)} | - | "
                  f"{_f(dem['m']['r2T'], 1, 3)} | {_f(dem['m']['r1T'], 1, 3)} | {_f(dem['m']['D_b'], 1e3, 1)} | "
                  f"{_f(dem['m']['u_b'])} | {_f(dem['m']['lambda_V'], 1e3, 1)} | {dem['verdict']} | "
                  f"{dem['err_exp'] * 100:.0f} % | - |")
+    return E
+
+
+# ----------------------------------------------------------------------------- writer
+def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
+    """validation.md, error-vs-runtime.md, validation.json and the figures from runs.json."""
+    report_dir = Path(report_dir)
+    figdir = report_dir / "figures"
+    figdir.mkdir(parents=True, exist_ok=True)
+    prof = data["profile"]
+    ps = data["profile_settings"]
+    op = data.get("operating_point") or {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": "wen-yu",
+                                         "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25}
+    mach = machine()
+    th = theory()
+    tv = th.get("values", {})
+    th_pt = theory_point(th)
+    sel = select(data["runs"], ps, op)
+    figs, freq = draw_figures(sel, th, th_pt, ps, figdir)
+    cmd = "bin/vibrobed-validate" + (" --quick" if prof == "quick" else "")
+
+    L = section_header(prof, ps, op, mach, cmd)
+    L += section_models(sel, figs)
+    L += section_free(sel, figs)
+    L += section_frequency(sel, freq, figs)
+    L += section_explicit(sel, figdir)
+    L += section_dem(sel.dem)
+    L += section_theory(th)
+    L += ["## 6. Where the toolkit matches the paper and where it does not", ""]
+    L += _statements(sel.model_rows, sel.free, sel.vib, freq, sel.dem, th_pt, tv, sel.u_ss)
+    notes = notes_file("validation", prof)
+    if notes.is_file():
+        L += ["", f"## 7. Notes and figure descriptions (docs/reports/{notes.name})", "",
+              notes.read_text().strip(), ""]
+    L += section_runs(sel.runs)
+    (report_dir / "validation.md").write_text("\n".join(L) + "\n")
+
+    E = error_header(prof, ps, sel.u_main, mach) + error_table(sel, th_pt, tv)
     E += ["", f"![error vs run time]({figs.get('error', '')})", ""]
-    E += _recommendation(ladder, ps)
-    enotes = HERE / f"notes-error-{prof}.md"
+    E += _recommendation(sel.ladder, ps)
+    enotes = notes_file("error", prof)
     if enotes.is_file():
         E += ["", "## Notes and figure description", "", enotes.read_text().strip()]
     (report_dir / "error-vs-runtime.md").write_text("\n".join(E) + "\n")
 
-    # ---- JSON (everything a reader needs to check the tables)
-    slim = []
-    for r in runs:
-        s = {k: v for k, v in r.items() if k not in ("summary",)}
-        slim.append(s)
+    # JSON: everything a reader needs to check the tables
+    slim = [{k: v for k, v in r.items() if k != "summary"} for r in sel.runs]
     out = {"profile": prof, "profile_settings": ps, "machine": mach, "experiment": EXPERIMENT,
-           "paper_table1": TABLE1, "paper_fig6": PAPER_FIG6,
+           "paper_table1": PAPER_TABLE1, "paper_fig6": PAPER_FIG6,
            "criterion": {"rows_dr": ROWS_DR, "rows_per_row": ROWS_PER_ROW,
                          "error_keys": ERROR_KEYS},
            "theory": th, "theory_point": th_pt, "frequency_sweep": freq, "figures": figs,

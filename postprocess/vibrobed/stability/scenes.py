@@ -1,10 +1,11 @@
-"""vibroBed stability suite: the stiff and extreme scenes of SPEC section 7, their runs and checks.
+"""vibroBed stability suite: the stiff and extreme scenes, their runs and checks.
 
-Each two-fluid scene is a base parameter file (``tests/stability/base.toml`` for the reduced
+Each two-fluid scene is a base parameter file (``base.toml`` beside this module for the reduced
 8 x 16 cell scenes, ``cases/examples/vibratedBed.toml`` for the full ones) plus ``--set``
 overrides of ``vibrobed-case new``; a few scenes the generator refuses on purpose (alpha_init
-above alpha_max, U = 0) get one documented edit of the generated case.  The CFD-DEM scenes are
-written with tests/cfdDem/cfddem_case.py (the generator has no CFD-DEM template yet).  Every
+above alpha_max, U = 0) get one documented edit of the generated case.  The small CFD-DEM scenes are
+written with ``vibrobed.stability.cfddem_case`` (a box with a lattice of parcels, smaller than
+the generator's CFD-DEM cases).  Every
 scene runs decomposed on DEFAULT_RANKS (2) MPI ranks unless a caller asks for another count.
 
 A run is classified from its outputs only:
@@ -24,30 +25,28 @@ import json
 import math
 import os
 import re
-import shlex
 import shutil
 import subprocess
-import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
-from vibrobed.errors import VibrobedError
-from vibrobed.readers import read_bed_monitor
 
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "tests"))
-from foamenv import sourced_environment  # noqa: E402  (shared with tests/conftest.py)
-HERE = Path(__file__).resolve().parent
-REDUCED_BASE = HERE / "base.toml"
+from ..errors import VibrobedError
+from ..foamenv import repo_root, sourced_environment
+from ..readers import read_bed_monitor, read_internal_field
+from .cfddem_case import CfdDemCase
+
+REPO = repo_root()
+REDUCED_BASE = Path(__file__).resolve().parent / "base.toml"
 FULL_BASE = REPO / "cases" / "examples" / "vibratedBed.toml"
 
 MODELS = ("GuoBoyce", "SrivastavaSundaresan", "SchaefferAlphaMax")
 
 # Every scene runs on this many MPI ranks unless told otherwise (reduced and full size; two-fluid
 # scenes: decomposePar into side-by-side columns, 4 x 16 cells per rank in the reduced bed;
-# CFD-DEM scenes: 1 x 2 x 1 along the height, tests/cfdDem/cfddem_case.py's decomposeParDict).
+# CFD-DEM scenes: 1 x 2 x 1 along the height, cfddem_case's decomposeParDict).
 DEFAULT_RANKS = 2
 
 # --- stated tolerances of the checks -------------------------------------------------------
@@ -78,7 +77,7 @@ class Scene:
 
 
 TFM_SCENES: list[Scene] = [
-    Scene("reference", "SPEC section 1 operating point (5 Hz, 4.5 mm, U/Umf 1.4)"),
+    Scene("reference", "the paper's operating point (5 Hz, 4.5 mm, U/Umf 1.4)"),
     Scene("overpacked", "initial packing 0.64 above alpha_max 0.63 (1e24 Pa Schaeffer term)",
           {"particles.alpha_init": 0.63}, alpha_init=0.64),
     Scene("liftoff", "Gamma = 1.51 (A = 15 mm at 5 Hz): bed lift-off, gas gap at the distributor",
@@ -314,10 +313,7 @@ def run_tfm(scene: Scene, model: str, workdir: Path, size: str = "reduced",
                         resolved["max_deltaT"], scene.name, model, par["run"]["ranks"])
 
 
-def _dem_case(scene: Scene, size: str):
-    sys.path.insert(0, str(REPO / "tests" / "cfdDem"))
-    from cfddem_case import CfdDemCase  # tests/cfdDem's case writer (not copied)
-
+def _dem_case(scene: Scene, size: str) -> CfdDemCase:
     scale = 1 if size == "reduced" else 2
     if scene.name == "dem-overlap":
         return CfdDemCase(size=(8.4e-3, 27.3e-3 * scale, 8.4e-3), cells=(4, 13 * scale, 4),
@@ -331,16 +327,6 @@ def _dem_case(scene: Scene, size: str):
                       write_interval=0.01 * scale, neighbor_skin=2e-3, extra_liggghts="unfix w3")
 
 
-def read_internal(path: Path) -> np.ndarray:
-    """internalField of an ASCII OpenFOAM field (uniform or nonuniform list) as a flat array."""
-    text = path.read_text(errors="replace")
-    m = re.search(r"internalField\s+nonuniform\s+List<\w+>\s*\d+\s*\((.*?)\)\s*;", text, re.S)
-    if m is None:
-        u = re.search(r"internalField\s+uniform\s+([^;]+);", text)
-        return np.array(u.group(1).strip("() ").split(), dtype=float)
-    return np.array(m.group(1).replace("(", " ").replace(")", " ").split(), dtype=float)
-
-
 def _written_void_fractions(case: Path) -> np.ndarray:
     """Every voidfraction value written at t > 0, on every rank (NaN if a file holds a
     non-number)."""
@@ -350,8 +336,8 @@ def _written_void_fractions(case: Path) -> np.ndarray:
         try:
             if float(tdir.name) <= 0 or not f.is_file():
                 continue
-            vals.append(read_internal(f))
-        except ValueError:
+            vals.append(read_internal_field(f).ravel())
+        except (ValueError, VibrobedError):
             vals.append(np.array([np.nan]))
     return np.concatenate(vals) if vals else np.array([])
 
@@ -443,68 +429,3 @@ def run_scene(name: str, model: str, workdir: Path, size: str = "reduced",
 def cells() -> list[tuple[str, str]]:
     """Every (scene, model) cell of the table."""
     return [(s.name, m) for s in TFM_SCENES for m in MODELS] + [(s.name, "DEM") for s in DEM_SCENES]
-
-
-# ----------------------------------------------------------------------- the table
-def write_table(results: list[Result], md: Path, command: str, size: str,
-                missing: list[tuple[str, str]] = (), end_periods: float | None = None) -> None:
-    """docs/reports/stability.md (+ .json next to it); ``missing`` cells are listed as not run."""
-    md = Path(md)
-    md.parent.mkdir(parents=True, exist_ok=True)
-    data = {
-        "command": command,
-        "size": size,
-        "end_periods": end_periods,
-        "not_run": [list(c) for c in missing],
-        "thresholds": {"alpha_excess": ALPHA_EXCESS, "alpha_undershoot": ALPHA_UNDERSHOOT,
-                       "mass_rtol": MASS_RTOL, "dt_floor_fraction_of_maxDeltaT": DT_FLOOR},
-        "scenes": {s.name: s.description for s in TFM_SCENES + DEM_SCENES},
-        "results": [r.row() for r in results],
-    }
-    md.with_suffix(".json").write_text(json.dumps(data, indent=1, default=float) + "\n")
-    counts = {k: sum(r.status == k for r in results) for k in (SURVIVED, STOPPED, FAILED)}
-
-    def g(x: float, fmt: str) -> str:
-        return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, fmt)
-
-    lines = [
-        "# Stability of vibroBed on stiff and extreme scenes (SPEC §7)",
-        "",
-        "<!-- vibroBed docs, written by tests/stability (do not edit by hand). "
-        "License: GPL-3.0-or-later -->",
-        "",
-        f"Regenerate: `{command}`  (size: {size}; JSON: `{md.with_suffix('.json').name}`)",
-        "",
-        f"Checks (from each run's log, final fields and bedMonitor): no NaN/Inf; "
-        f"−{ALPHA_UNDERSHOOT:g} ≤ α ≤ max(α_max, α_0) + {ALPHA_EXCESS:g} at every PIMPLE iteration; "
-        f"solids mass (bedMonitor Ms) within {MASS_RTOL:g} relative of its first value "
-        "(CFD-DEM: particles remaining + counted as lost = initial); min Δt ≥ "
-        f"{DT_FLOOR:g} × maxDeltaT; endTime reached. Otherwise a stop must name its cause "
-        "(FOAM FATAL / LIGGGHTS ERROR) to count as *stopped clearly*.",
-        "",
-        f"Totals: {counts[SURVIVED]} survived, {counts[STOPPED]} stopped clearly, "
-        f"{counts[FAILED]} failed" + (f", {len(missing)} not run." if missing else "."),
-        "",
-        "| scene | model | status | steps | sim. time [s] | wall [s] | min Δt [s] | max α | min α "
-        "| mass error | ranks | note |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for r in results:
-        lines.append(
-            f"| {r.scene} | {r.model} | **{r.status}** | {r.steps} | {g(r.sim_time, '.4g')} "
-            f"| {g(r.wall_time, '.1f')} | {g(r.min_dt, '.3g')} | {g(r.max_alpha, '.4f')} "
-            f"| {g(r.min_alpha, '.2g')} | {g(r.mass_error, '.2g')} | {r.ranks} "
-            f"| {r.reason.replace('|', '/')} |")
-    if missing:
-        lines += ["", "Not run yet (the command resumes with them): "
-                  + ", ".join(f"{s}/{m}" for s, m in missing) + "."]
-    lines += ["", "## Scenes", ""]
-    lines += [f"- `{s.name}`: {s.description}" for s in TFM_SCENES + DEM_SCENES]
-    lines += ["", "For the CFD-DEM rows `max α` is 1 − min(ε) (the densest cell) and `min α` is "
-              "1 − max(ε); the mass error is the particle-count error.", ""]
-    md.write_text("\n".join(lines))
-
-
-def command_line(argv: list[str]) -> str:
-    return " ".join(shlex.quote(a) for a in argv)
-

@@ -1,0 +1,94 @@
+"""vibroBed: which commit a generated report was made from, and whether it is still current.
+
+Every report the validation and stability tools write (docs/reports/*.md) carries one marker
+line ``<!-- vibrobed-report commit=<sha> -->``.  A report is *current* while none of the code
+that produces its figures (``CODE_PATHS``) changed in the commits after that one.  A report that
+is not current must say so at its top, in a banner that names the commit and the figures:
+``> **Out of date since <sha>** ... Figures out of date: ...``; tests/reports checks both.
+
+Workflow: commit the code, regenerate the report, commit the report.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import re
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+from .foamenv import repo_root
+
+#: The code paths whose changes can change a report's figures.
+CODE_PATHS = ("applications/solvers", "src", "cases/vibrobed_cases", "postprocess/vibrobed")
+
+_MARKER = re.compile(r"<!-- vibrobed-report commit=([0-9a-f]{7,40})(?: [^>]*)? -->")
+_BANNER = re.compile(r"^> \*\*Out of date since ([0-9a-f]{7,40})\*\*.*?Figures out of date: (.+)$",
+                     re.M)
+
+
+def _git(*args: str, repo: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(["git", *args], cwd=repo or repo_root(), capture_output=True, text=True)
+
+
+def head_commit(repo: Path | None = None) -> str:
+    """The checkout's HEAD commit ("unknown" outside a git checkout)."""
+    proc = _git("rev-parse", "HEAD", repo=repo)
+    return proc.stdout.strip() if proc.returncode == 0 else "unknown"
+
+
+def uncommitted_code(repo: Path | None = None) -> list[str]:
+    """Files of CODE_PATHS with uncommitted changes (a report made now is not reproducible)."""
+    proc = _git("status", "--porcelain", "--", *CODE_PATHS, repo=repo)
+    return [line[3:] for line in proc.stdout.splitlines() if line.strip()]
+
+
+def provenance_line(repo: Path | None = None) -> str:
+    """The marker line a generated report carries (HEAD, and a note of uncommitted code)."""
+    dirty = uncommitted_code(repo)
+    note = f" uncommitted={len(dirty)}" if dirty else ""
+    return f"<!-- vibrobed-report commit={head_commit(repo)}{note} -->"
+
+
+def out_of_date_banner(commit: str, figures: str, reason: str) -> str:
+    """The banner line for the top of a report whose figures the code changed after ``commit``."""
+    return (f"> **Out of date since {commit[:7]}**: {reason} Figures out of date: {figures}")
+
+
+@dataclass(frozen=True)
+class ReportState:
+    path: Path
+    commit: str | None             # from the marker; None: the report has no marker
+    changed: list[str]             # code files changed after that commit
+    banner_commit: str | None      # commit named by an out-of-date banner
+    banner_figures: str | None
+
+    @property
+    def current(self) -> bool:
+        return self.commit is not None and not self.changed
+
+    @property
+    def honest(self) -> bool:
+        """Current, or says at its top since which commit and which figures are out of date."""
+        return self.current or (self.commit is not None and self.banner_figures is not None
+                                and bool(self.banner_figures.strip()))
+
+
+def code_changed_since(commit: str, repo: Path | None = None) -> list[str]:
+    """Files of CODE_PATHS that differ between ``commit`` and HEAD (committed history only)."""
+    proc = _git("diff", "--name-only", commit, "HEAD", "--", *CODE_PATHS, repo=repo)
+    if proc.returncode != 0:
+        raise ValueError(f"commit {commit} is not in this checkout: {proc.stderr.strip()}")
+    return proc.stdout.split()
+
+
+def report_state(path: Path, repo: Path | None = None) -> ReportState:
+    """Marker, code changes since it and the out-of-date banner (first 40 lines) of a report."""
+    text = Path(path).read_text()
+    marker = _MARKER.search(text)
+    head = "\n".join(text.splitlines()[:40])
+    banner = _BANNER.search(head)
+    commit = marker.group(1) if marker else None
+    changed = code_changed_since(commit, repo) if commit else []
+    return ReportState(Path(path), commit, changed, banner.group(1) if banner else None,
+                       banner.group(2) if banner else None)
