@@ -1,8 +1,8 @@
 """vibroBed: vibrated gas-fluidized bed cases from one parameter file.
 
-Parameter file (``params``), its schema (``schema``), closed-form physics
-(``physics``), the case generator (``generator``), sweeps (``sweep``) and the
-``vibrobed-case`` command (``cli``).
+Parameter file (``params``), its schema (``schema``), the case generator (``generator``),
+sweeps (``sweep``) and the ``vibrobed-case`` command (``cli``).  The closed-form physics (g,
+Umf, Gamma, f_r*) is ``vibrobed.theory``.
 
 License: GPL-3.0-or-later
 """

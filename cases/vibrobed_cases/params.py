@@ -17,7 +17,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import dem, physics, shaker
+from vibrobed import theory
+
+from . import dem, shaker
 from .schema import (FRICTION_MODELS, FRICTION_OPTIONAL, FRICTION_WORD_COEFFS, SCHEMA, Key,
                      defaults)
 
@@ -281,7 +283,7 @@ def _warnings(v: dict[str, dict[str, Any]]) -> list[str]:
             and v["friction"].get("pressure_gradient", "implicit") != "implicit"):
         out.append("friction.pressure_gradient: only vibratedTwoPhaseEulerFoam applies the "
                    "explicit frictional-pressure gradient; the stock solver ignores it")
-    if physics.gamma(v["vibration"]["amplitude"], v["vibration"]["frequency"]) > 1:
+    if theory.vibration_strength(v["vibration"]["amplitude"], v["vibration"]["frequency"]) > 1:
         out.append("vibration: Gamma > 1, the bed lifts off the distributor every cycle")
     return out
 
@@ -321,11 +323,11 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
     p, gas, bed, flow, vib = v["particles"], v["gas"], v["bed"], v["flow"], v["vibration"]
     tm = v["time"]
     if flow["Umf"] == "wen-yu":
-        umf = physics.umf_wen_yu(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"])
+        umf = theory.wen_yu_umf(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"])
         umf_source = "Wen-Yu correlation"
     elif flow["Umf"] == "ergun":
         eps = voidage_mf(v)
-        umf = physics.umf_ergun(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"],
+        umf = theory.ergun_umf(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"],
                                 eps, flow["sphericity"])
         at = " = 1 - particles.alpha_init" if flow["voidage_mf"] == "bed" else ""
         umf_source = f"Ergun equation (voidage {eps:g}{at}, sphericity " \
@@ -346,15 +348,15 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
     res: dict[str, Any] = {
         "Umf": umf,
         "Umf_source": umf_source,
-        "Archimedes": physics.archimedes(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"]),
+        "Archimedes": theory.archimedes_number(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"]),
         "U_Umf": u_mean_ratio,
         "U": u_mean_ratio * umf,
         "period": period,
         "omega": 2.0 * math.pi * vib["frequency"],
-        "Gamma": physics.gamma(vib["amplitude"], vib["frequency"]),
+        "Gamma": theory.vibration_strength(vib["amplitude"], vib["frequency"]),
         "frameMotion": "sinusoidal" if vib["amplitude"] > 0 else "none",
         "direction": [x / norm for x in direction],
-        "f_r_star": physics.resonance_frequency(bed["h0"], p["epsilon_s"]),
+        "f_r_star": theory.resonant_frequency(bed["h0"], p["epsilon_s"]),
         "end_time": tm["end_periods"] * period,
         "frame_interval": period / tm["frames_per_period"],
         "write_interval": tm["write_periods"] * period,
@@ -364,7 +366,7 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
         "cells": n,
         "n_cells": nx * ny * nz,
         "cells_in_h0": bed["h0"] / (bed["height"] / ny),
-        "gas_temperature": physics.gas_temperature(gas["p_ref"], gas["rho_g"], gas["molar_mass"]),
+        "gas_temperature": theory.perfect_gas_temperature(gas["p_ref"], gas["rho_g"], gas["molar_mass"]),
         # setFields fills the cells whose centres lie below h0: the initial bed is whole rows
         "bed_height_mesh": _filled_rows(bed["h0"], bed["height"], ny) * bed["height"] / ny,
         "solids_mass": (p["rho_p"] * p["alpha_init"] * bed["width"] * bed["thickness"]

@@ -17,7 +17,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from .physics import G
+from vibrobed.theory import GRAVITY as G
 
 #: where the case keeps the signal (frameMotion table reads "<constant>/shaker.dat")
 CASE_FILE = "constant/shaker.dat"

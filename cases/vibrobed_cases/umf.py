@@ -35,7 +35,11 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from . import generator, physics
+from vibrobed import theory
+from vibrobed.errors import VibrobedError
+from vibrobed.readers import read_bed_monitor as _read_bed_monitor, read_internal_field
+
+from . import generator
 from .params import Params, from_raw, parse_override, read_toml, set_dotted
 from .sweep import MARKER, _failed_logs, run_command
 
@@ -223,10 +227,10 @@ def column(params_path: str | Path, overrides: list[str] | None = None, cells_wi
     p, gas = v["particles"], v["gas"]
     return Column(
         base=base, raw=col,
-        umf_ergun_bed=physics.umf_ergun(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"],
+        umf_ergun_bed=theory.ergun_umf(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"],
                                         1.0 - p["alpha_init"], v["flow"]["sphericity"]),
-        umf_wen_yu=physics.umf_wen_yu(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"]),
-        weight=(p["rho_p"] - gas["rho_g"]) * p["alpha_init"] * physics.G * h0)
+        umf_wen_yu=theory.wen_yu_umf(p["d_p"], p["rho_p"], gas["rho_g"], gas["mu_g"]),
+        weight=(p["rho_p"] - gas["rho_g"]) * p["alpha_init"] * theory.GRAVITY * h0)
 
 
 def parse_velocities(text: str | None, umf_ref: float, umf_ergun_bed: float) -> list[float]:
@@ -283,7 +287,7 @@ def _column_files(params: Params) -> dict[str, str]:
 
 
 def final_alpha(case: Path) -> np.ndarray:
-    """alpha.particles (internal field) of the latest time directory (ascii)."""
+    """alpha.particles (internal field) of the latest time directory."""
     times = []
     for d in case.iterdir():
         try:
@@ -293,14 +297,10 @@ def final_alpha(case: Path) -> np.ndarray:
     times = [td for td in times if td[0] > 0 and (td[1] / "alpha.particles").exists()]
     if not times:
         raise UmfError(f"{case}: no time directory with alpha.particles")
-    text = (max(times)[1] / "alpha.particles").read_text()
-    key = text.find("internalField")
-    head = text[key:key + 200]
-    if "nonuniform" not in head:
-        return np.array([float(head.split("uniform")[1].split(";")[0])])
-    start = text.find("(", key)
-    end = text.find(")", start)
-    return np.array(text[start + 1:end].split(), dtype=float)
+    try:
+        return read_internal_field(max(times)[1] / "alpha.particles")
+    except VibrobedError as err:
+        raise UmfError(str(err)) from None
 
 
 def is_finished(run: UmfRun) -> bool:
@@ -321,11 +321,8 @@ def check_solver(application: str) -> None:
 
 def read_bed_monitor(case: Path) -> dict[str, np.ndarray]:
     """The run's bedMonitor columns (vibrobed's reader), failures as UmfError."""
-    from vibrobed.errors import VibrobedError
-    from vibrobed.readers import read_bed_monitor as read
-
     try:
-        return read(case)
+        return _read_bed_monitor(case)
     except VibrobedError as err:
         raise UmfError(str(err)) from None
 
@@ -341,7 +338,7 @@ def summarise(run: UmfRun, average: float) -> dict[str, Any]:
     rho_g, rho_p = v["gas"]["rho_g"], v["particles"]["rho_p"]
     # dp between inlet and outlet holds the gas column rho_g g H too: take it off, the
     # rest is carried by the solids, (rho_p - rho_g)/rho_p Ms g / A once fluidized
-    gas_head = rho_g * physics.G * v["bed"]["height"]
+    gas_head = rho_g * theory.GRAVITY * v["bed"]["height"]
     ms0 = float(d["Ms"][0])
     dp = d["dp"][sel] - gas_head
     alpha = final_alpha(run.path)
@@ -349,7 +346,7 @@ def summarise(run: UmfRun, average: float) -> dict[str, Any]:
     return {"U": run.U, "dp": float(dp.mean()), "dp_std": float(dp.std()),
             "alpha_bed": float(np.median(dense)) if dense.size else float("nan"),
             "height": float(d["hThreshold"][sel].mean()),
-            "weight": (1.0 - rho_g / rho_p) * ms0 * physics.G / area,
+            "weight": (1.0 - rho_g / rho_p) * ms0 * theory.GRAVITY / area,
             "mass_initial": ms0, "mass_final": float(d["Ms"][-1]),
             "t_end": t_end, "t_average_from": float(t[sel][0]), "samples": int(sel.sum())}
 
@@ -468,14 +465,14 @@ def plot(path: Path, u: np.ndarray, dp: np.ndarray, fit: UmfFit, col: Column,
     v = col.base.values
     p, gas = v["particles"], v["gas"]
     eps = 1.0 - p["alpha_init"]
-    ergun = [_ergun_dp(x, p["d_p"], gas["rho_g"], gas["mu_g"], eps, v["flow"]["sphericity"])
-             * v["bed"]["h0"] for x in uu]
+    ergun = theory.ergun_pressure_gradient(np.asarray(uu), p["d_p"], eps, gas["rho_g"],
+                                           gas["mu_g"], v["flow"]["sphericity"]) * v["bed"]["h0"]
     ax.plot(uu, np.minimum(ergun, fit.weight * 1.3), "--", color="C2", lw=1,
             label=f"Ergun, voidage 1 - alpha_init = {eps:g}")
     if math.isfinite(alpha_packed):
         h = v["bed"]["h0"] * p["alpha_init"] / alpha_packed
-        ergun = [_ergun_dp(x, p["d_p"], gas["rho_g"], gas["mu_g"], 1.0 - alpha_packed,
-                           v["flow"]["sphericity"]) * h for x in uu]
+        ergun = theory.ergun_pressure_gradient(np.asarray(uu), p["d_p"], 1.0 - alpha_packed,
+                                               gas["rho_g"], gas["mu_g"], v["flow"]["sphericity"]) * h
         ax.plot(uu, np.minimum(ergun, fit.weight * 1.3), ":", color="C2", lw=1.5,
                 label=f"Ergun, packed bed of the runs (alpha = {alpha_packed:.3f})")
     ax.axvline(fit.umf, color="C3", label=f"Umf measured = {fit.umf:.4g} m/s")
@@ -489,13 +486,6 @@ def plot(path: Path, u: np.ndarray, dp: np.ndarray, fit: UmfFit, col: Column,
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
-
-
-def _ergun_dp(u: float, d_p: float, rho_g: float, mu_g: float, eps: float,
-              phi: float = 1.0) -> float:
-    """Ergun (1952) pressure gradient [Pa/m] at superficial velocity u."""
-    return (150.0 * (1 - eps) ** 2 * mu_g * u / (eps**3 * (phi * d_p) ** 2)
-            + 1.75 * (1 - eps) * rho_g * u * u / (eps**3 * phi * d_p))
 
 
 def measure(params_path: str | Path, overrides: list[str] | None = None,
@@ -541,7 +531,7 @@ def measure(params_path: str | Path, overrides: list[str] | None = None,
     # from alpha_init under its weight) and the Ergun Umf there
     alpha_packed = float(np.nanmean([runs[i].result["alpha_bed"] for i in fit.packed]))
     pv, gv = col.base.values["particles"], col.base.values["gas"]
-    umf_ergun_packed = physics.umf_ergun(pv["d_p"], pv["rho_p"], gv["rho_g"], gv["mu_g"],
+    umf_ergun_packed = theory.ergun_umf(pv["d_p"], pv["rho_p"], gv["rho_g"], gv["mu_g"],
                                          1.0 - alpha_packed,
                                          col.base.values["flow"]["sphericity"])
     app = runs[0].params.values["run"]["application"]

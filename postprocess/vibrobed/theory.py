@@ -1,4 +1,8 @@
-"""vibroBed: the analytical resonance model of the paper (SPEC §4, Eqs. 1-8) and bed helpers.
+"""vibroBed: the analytical resonance model (Guo et al. 2021, Eqs. 1-8) and bed helpers.
+
+The one physics layer of the toolkit: the case generator (vibrobed_cases), the validation
+and stability tools and the analysis all take g, the resonance model, the minimum-fluidisation
+velocity, Ergun and the paper's Table 1 from here.  Equations: docs/physics.md.
 
 Pure functions of SI inputs; numpy arrays broadcast.
 
@@ -15,8 +19,9 @@ Pure functions of SI inputs; numpy arrays broadcast.
 Eq. 6 is Eq. 5 with f_r* from Eq. 2 evaluated at h_1 = h_1,c* itself (the
 larger root of the quadratic in sqrt(h_1,c* + D_b)).
 
-Also: the Wen & Yu (1966) minimum-fluidisation velocity and the Ergun (1952)
-packed-bed pressure gradient, used to set and check the gas flow.
+Also: the Archimedes number, the Wen & Yu (1966) and Ergun (1952) minimum-fluidisation
+velocities, the Ergun packed-bed pressure gradient (to set and check the gas flow), the
+vibration strength Gamma and the perfect-gas temperature of a gas density.
 
 License: GPL-3.0-or-later
 """
@@ -27,7 +32,8 @@ import numpy as np
 
 from .errors import VibrobedError
 
-GRAVITY = 9.81  # [m/s^2]
+GRAVITY = 9.81  # [m/s^2] gravitational acceleration used throughout
+R_UNIVERSAL = 8314.47  # [J/(kmol K)]
 C1_BUBBLE_RISE = 0.71  # Eq. 4 (Davidson & Harrison), the paper's value
 EPS_S_MEASURED = 0.63  # bed solids fraction measured in the paper
 
@@ -134,21 +140,45 @@ def model_summary(
     }
 
 
+def archimedes_number(d_p: float, rho_p: float, rho_g: float, mu_g: float, g: float = GRAVITY) -> float:
+    """Ar = rho_g (rho_p - rho_g) g d_p^3 / mu_g^2."""
+    return rho_g * (rho_p - rho_g) * g * d_p**3 / mu_g**2
+
+
 def wen_yu_umf(
     d_p: float, rho_p: float, rho_g: float = 1.2, mu_g: float = 1.8e-5, g: float = GRAVITY
 ) -> float:
     """Wen & Yu (1966) minimum-fluidisation velocity [m/s].
 
-    Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7,  Ar = d_p^3 rho_g (rho_p - rho_g) g / mu_g^2,
-    U_mf = Re_mf mu_g / (rho_g d_p).  (238 um glass in air: 0.046 m/s, SPEC §1.)
+    Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7,  U_mf = Re_mf mu_g / (rho_g d_p).
+    (238 um glass in air: 0.046 m/s.)
     """
     for name, value in (("d_p", d_p), ("rho_g", rho_g), ("mu_g", mu_g)):
         _check_positive(name, value)
     if rho_p <= rho_g:
         raise VibrobedError("particle density must exceed the gas density")
-    archimedes = d_p**3 * rho_g * (rho_p - rho_g) * g / mu_g**2
-    reynolds_mf = np.sqrt(33.7**2 + 0.0408 * archimedes) - 33.7
+    reynolds_mf = np.sqrt(33.7**2 + 0.0408 * archimedes_number(d_p, rho_p, rho_g, mu_g, g)) - 33.7
     return float(reynolds_mf * mu_g / (rho_g * d_p))
+
+
+def ergun_umf(d_p: float, rho_p: float, rho_g: float, mu_g: float, voidage: float,
+              sphericity: float = 1.0, g: float = GRAVITY) -> float:
+    """Ergun (1952) at incipient fluidisation (bed weight = pressure drop), solved for Re_mf:
+
+    1.75/(eps^3 phi) Re^2 + 150 (1 - eps)/(eps^3 phi^2) Re = Ar,  U_mf = Re_mf mu_g / (rho_g d_p).
+    """
+    if not 0 < voidage < 1:
+        raise VibrobedError(f"voidage must lie in (0, 1), got {voidage}")
+    ar = archimedes_number(d_p, rho_p, rho_g, mu_g, g)
+    a = 1.75 / (voidage**3 * sphericity)
+    b = 150.0 * (1.0 - voidage) / (voidage**3 * sphericity**2)
+    re_mf = (-b + np.sqrt(b * b + 4.0 * a * ar)) / (2.0 * a)
+    return float(re_mf * mu_g / (rho_g * d_p))
+
+
+def perfect_gas_temperature(p: float, rho: float, molar_mass: float) -> float:
+    """Temperature [K] at which a perfect gas of molar mass [kg/kmol] has density rho at p [Pa]."""
+    return p * molar_mass / (R_UNIVERSAL * rho)
 
 
 def ergun_pressure_gradient(

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vibrobed.readers import read_frame_motion
 from vibrobed_cases import load
 from vibrobed_cases.generator import write_case
 
@@ -71,10 +72,9 @@ def test_generated_dem_case_runs_on_two_ranks(tmp_path, run_foam):
     assert eps.min() < 0.6                              # the bed is there, packed at the bottom
 
     # the frame followed the table: displacement along y = A sin(w t) (linear in between)
-    fm = next((case / "postProcessing" / "frameMotion").rglob("frameMotion.dat"))
-    motion = np.loadtxt(fm, comments="#")
-    assert motion[-1, 0] == pytest.approx(END, abs=1e-3)
-    assert np.max(np.abs(motion[:, 2] - A * np.sin(w * motion[:, 0]))) < 2e-6
-    assert np.max(np.abs(motion[:, [1, 3]])) == 0
+    motion = read_frame_motion(case)
+    assert motion["t"][-1] == pytest.approx(END, abs=1e-3)
+    assert np.max(np.abs(motion["x_y"] - A * np.sin(w * motion["t"]))) < 2e-6
+    assert np.max(np.abs(np.r_[motion["x_x"], motion["x_z"]])) == 0
     # particle dumps every T/8
     assert len(list((case / "post").glob("particles_[0-9]*.vtk"))) >= 2

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from vibrobed_cases import ParamError, from_raw, load
-from vibrobed_cases import physics
+from vibrobed import theory
 from vibrobed_cases.cli import main
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "cases" / "examples" / "vibratedBed.toml"
@@ -97,7 +97,7 @@ def test_set_override_is_validated_and_applied():
 
 # --- resolved quantities -----------------------------------------------------------------
 def test_wen_yu_umf_for_238um_glass_in_air():
-    umf = physics.umf_wen_yu(238e-6, 2500.0, 1.2, 1.8e-5)
+    umf = theory.wen_yu_umf(238e-6, 2500.0, 1.2, 1.8e-5)
     assert abs(umf - 0.046) / 0.046 < 0.03
     # independent check of the correlation: Re_mf from Ar by hand
     ar = 1.2 * (2500 - 1.2) * 9.81 * (238e-6) ** 3 / (1.8e-5) ** 2
@@ -107,7 +107,7 @@ def test_wen_yu_umf_for_238um_glass_in_air():
 
 def test_ergun_umf_balances_bed_weight():
     eps, d, rp, rg, mu = 0.4, 238e-6, 2500.0, 1.2, 1.8e-5
-    u = physics.umf_ergun(d, rp, rg, mu, eps)
+    u = theory.ergun_umf(d, rp, rg, mu, eps)
     dp_per_l = 150 * (1 - eps) ** 2 / eps**3 * mu * u / d**2 + 1.75 * (1 - eps) / eps**3 * rg * u**2 / d
     weight = (1 - eps) * (rp - rg) * 9.81
     assert math.isclose(dp_per_l, weight, rel_tol=1e-9)

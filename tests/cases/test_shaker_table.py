@@ -9,8 +9,10 @@ import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from vibrobed.readers import read_frame_motion
 from vibrobed_cases import ParamError, load
 from vibrobed_cases.generator import case_files, write_case
 from vibrobed_cases.sweep import load_sweep
@@ -163,11 +165,9 @@ def test_two_fluid_solver_follows_the_table(tmp_path, run_foam):
     log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
     assert "FOAM FATAL" not in log and re.search(r"^End\s*$", log, re.M)
     assert "201 samples of displacement" in log
-    fm = next((case / "postProcessing" / "frameMotion").rglob("frameMotion.dat"))
-    rows = [[float(x) for x in l.split()] for l in fm.read_text().splitlines()
-            if l.strip() and not l.startswith("#")]
-    assert rows[-1][0] == pytest.approx(0.02, abs=1e-3)
+    fm = read_frame_motion(case)
+    assert fm["t"][-1] == pytest.approx(0.02, abs=1e-3)
     w = 2 * math.pi * F
     # linear interpolation of 200 samples per period: error <= A (w h)^2 / 8 = 2.2e-7 m
-    assert max(abs(r[2] - A * math.sin(w * r[0])) for r in rows) < 1e-6
+    assert np.max(np.abs(fm["x_y"] - A * np.sin(w * fm["t"]))) < 1e-6
     assert max(abs(r[k]) for r in rows for k in (1, 3)) == 0

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vibrobed_cases import load, physics
+from vibrobed import theory
+from vibrobed_cases import load
 from vibrobed_cases.umf import (DEFAULT_LADDER, UmfError, column, fit_umf, make_runs,
                                 parse_velocities, _column_files)
 
@@ -35,8 +36,8 @@ def _ergun_curve(u: np.ndarray, eps: float, h: float) -> np.ndarray:
 
 def _bed(eps: float = 0.42, h: float = 0.06) -> tuple[float, float]:
     """Bed weight per area and the Ergun Umf of a packed bed of voidage eps."""
-    weight = (RHO_P - RHO_G) * (1 - eps) * physics.G * h
-    return weight, physics.umf_ergun(D_P, RHO_P, RHO_G, MU_G, eps)
+    weight = (RHO_P - RHO_G) * (1 - eps) * theory.GRAVITY * h
+    return weight, theory.ergun_umf(D_P, RHO_P, RHO_G, MU_G, eps)
 
 
 # ---------------------------------------------------------------------------
@@ -135,18 +136,18 @@ def test_column_is_the_same_bed_narrow_and_still(tmp_path):
     # the Ergun reference is at the initial packing, the weight that of the bed
     p = base.values["particles"]
     assert col.umf_ergun_bed == pytest.approx(
-        physics.umf_ergun(p["d_p"], p["rho_p"], 1.2, 1.8e-5, 1 - p["alpha_init"]))
+        theory.ergun_umf(p["d_p"], p["rho_p"], 1.2, 1.8e-5, 1 - p["alpha_init"]))
     h0 = base.values["bed"]["h0"]
-    assert col.weight == pytest.approx((p["rho_p"] - 1.2) * p["alpha_init"] * physics.G * h0)
+    assert col.weight == pytest.approx((p["rho_p"] - 1.2) * p["alpha_init"] * theory.GRAVITY * h0)
 
 
 def test_voidage_mf_default_is_the_initial_packing():
     e = load(EXAMPLE, ['flow.Umf="ergun"'])
     assert e.values["flow"]["voidage_mf"] == "bed"
-    assert e.resolved["Umf"] == pytest.approx(physics.umf_ergun(D_P, RHO_P, RHO_G, MU_G, 0.42))
+    assert e.resolved["Umf"] == pytest.approx(theory.ergun_umf(D_P, RHO_P, RHO_G, MU_G, 0.42))
     assert "1 - particles.alpha_init" in e.resolved["Umf_source"]
     f = load(EXAMPLE, ['flow.Umf="ergun"', "flow.voidage_mf=0.45", "particles.alpha_init=0.5"])
-    assert f.resolved["Umf"] == pytest.approx(physics.umf_ergun(D_P, RHO_P, RHO_G, MU_G, 0.45))
+    assert f.resolved["Umf"] == pytest.approx(theory.ergun_umf(D_P, RHO_P, RHO_G, MU_G, 0.45))
     # Wen-Yu stays the default source, and ignores the voidage
     assert load(EXAMPLE).resolved["Umf_source"] == "Wen-Yu correlation"
 
@@ -175,7 +176,7 @@ def test_umf_measured_in_the_solver_agrees_with_ergun(tmp_path, foam_env):
     proc = subprocess.run(cmd, env=foam_env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     summary = json.loads((out / "umf.json").read_text())
-    ergun = physics.umf_ergun(D_P, RHO_P, RHO_G, MU_G, 1 - 0.62)
+    ergun = theory.ergun_umf(D_P, RHO_P, RHO_G, MU_G, 1 - 0.62)
     assert summary["Umf_ergun_alpha_init"] == pytest.approx(ergun)
     assert summary["Umf"] == pytest.approx(ergun, rel=0.15), summary
     # the drag on the packed branch is Ergun's at the packing the bed has

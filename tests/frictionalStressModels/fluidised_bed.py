@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from vibrobed.readers import read_internal_field
+
 from foam_apps import foam
 
 PACKAGED_SOLVER = "/usr/bin/twoPhaseEulerFoam"
@@ -73,16 +75,6 @@ def prepare(tmp: Path, model: str, end_time: float, foam_env: dict[str, str],
     return case
 
 
-def internal_field(path: Path) -> np.ndarray:
-    text = path.read_text()
-    m = re.search(r"internalField\s+nonuniform\s+List<scalar>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
-    if m:
-        return np.array(m.group(2).split(), dtype=float)
-    m = re.search(r"internalField\s+uniform\s+([-+0-9.eE]+)\s*;", text)
-    assert m, f"cannot read internalField of {path}"
-    return np.array([float(m.group(1))])
-
-
 def run(case: Path, foam_env: dict[str, str], timeout: float = 3600) -> BedRun:
     start = time.perf_counter()
     proc = foam(["nice", "-n", "10", PACKAGED_SOLVER], case, foam_env, timeout=timeout)
@@ -94,7 +86,7 @@ def run(case: Path, foam_env: dict[str, str], timeout: float = 3600) -> BedRun:
     a_min = a_max = float("nan")
     if times:
         last = max(times, key=lambda d: float(d.name))
-        alpha = internal_field(last / "alpha.particles")
+        alpha = read_internal_field(last / "alpha.particles")
         a_min, a_max = float(alpha.min()), float(alpha.max())
     return BedRun(case, proc.stdout, proc.returncode, wall, steps, a_min, a_max)
 

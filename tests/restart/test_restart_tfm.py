@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vibrobed.readers import read_bed_monitor, read_frame_motion, read_internal_field
+
 pytestmark = pytest.mark.foam
 
 BASE = Path(__file__).resolve().parents[1] / "stability" / "base.toml"
@@ -27,17 +29,6 @@ T_HALF = 0.06   # s, restart time (0.3 periods: the frame is accelerating downwa
 RTOL = 1e-3
 
 
-def read_internal(path: Path) -> np.ndarray:
-    """internalField of an ASCII OpenFOAM field (uniform or nonuniform scalar/vector list)."""
-    text = path.read_text()
-    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\((.*?)\)\s*;", text, re.S)
-    if m is None:
-        u = re.search(r"internalField\s+uniform\s+([^;]+);", text)
-        return np.array([float(x) for x in u.group(1).strip("() ").split()])
-    body = m.group(3).replace("(", " ").replace(")", " ")
-    return np.array(body.split(), dtype=float)
-
-
 def set_entry(dict_path: Path, key: str, value: str) -> None:
     text, n = re.subn(rf"^{key}\s+[^;]*;", f"{key} {value};", dict_path.read_text(), flags=re.M)
     assert n == 1, f"{key} not in {dict_path}"
@@ -45,11 +36,8 @@ def set_entry(dict_path: Path, key: str, value: str) -> None:
 
 
 def frame_rows(case: Path) -> np.ndarray:
-    rows = []
-    for f in sorted((case / "postProcessing" / "frameMotion").glob("*/frameMotion.dat")):
-        rows += [[float(x) for x in ln.split()] for ln in f.read_text().splitlines()
-                 if ln.strip() and not ln.startswith("#")]
-    return np.array(rows)
+    """Every row of the frame-motion log, restarts joined (vibrobed.readers)."""
+    return np.column_stack(list(read_frame_motion(case).values()))
 
 
 def test_restart_continues_like_the_uninterrupted_run(run_foam, tmp_path):
@@ -89,18 +77,14 @@ def test_restart_continues_like_the_uninterrupted_run(run_foam, tmp_path):
     # fields at the end agree to RTOL of their range
     worst = {}
     for field in ("alpha.particles", "U.air", "U.particles", "p", "p_rgh", "Theta.particles"):
-        a = read_internal(cont / "0.12" / field)
-        b = read_internal(split / "0.12" / field)
+        a = read_internal_field(cont / "0.12" / field)
+        b = read_internal_field(split / "0.12" / field)
         scale = max(np.ptp(a), np.abs(a).max() * 1e-12, 1e-30)
         worst[field] = np.abs(a - b).max() / scale
     print("restart: max |difference| / range:", worst)
     assert max(worst.values()) <= RTOL, worst
     # the bed monitor of the restart continues the same mass
-    ms = [float(ln.split()[5]) for ln in
-          (split / "postProcessing" / "bedMonitor" / str(T_HALF) / "bedMonitor.dat").read_text()
-          .splitlines() if ln.strip() and not ln.startswith("#")]
-    ms0 = [float(ln.split()[5]) for ln in
-           (cont / "postProcessing" / "bedMonitor" / "0" / "bedMonitor.dat").read_text()
-           .splitlines() if ln.strip() and not ln.startswith("#")]
+    ms = read_bed_monitor(split)["Ms"]          # the restart folder's rows come last
+    ms0 = read_bed_monitor(cont)["Ms"]
     assert ms[-1] == pytest.approx(ms0[-1], rel=1e-6)
     assert "rebuilding the phase turbulence coefficients" in proc.stdout

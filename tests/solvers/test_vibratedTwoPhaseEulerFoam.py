@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 from tfm_cases import (BedCase, bed_monitor, frame_motion, gas_density,
-                       prepare, read_field, run_solver, sinusoidal,
+                       prepare, run_solver, sinusoidal,
                        tutorial_dir, write_case)
+from vibrobed.readers import read_internal_field
 
 pytestmark = pytest.mark.foam
 
@@ -57,8 +58,8 @@ def test_frame_none_reproduces_stock(foam_env, run_foam, tmp_path):
     run_foam("twoPhaseEulerFoam", cwd=stock, log="log.stock")
     run_foam("vibratedTwoPhaseEulerFoam", cwd=ours, log="log.ours")
     for name in ["alpha.particles", "U.air", "U.particles", "p", "p_rgh"]:
-        a = read_field(stock / "0.004" / name)
-        b = read_field(ours / "0.004" / name)
+        a = read_internal_field(stock / "0.004" / name)
+        b = read_internal_field(ours / "0.004" / name)
         assert a.shape == b.shape
         scale = max(np.abs(a).max(), 1e-30)
         err = np.abs(a - b).max() / scale

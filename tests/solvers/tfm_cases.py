@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from vibrobed.readers import frame_motion_vectors, read_bed_monitor, read_frame_motion
+
 TUTORIAL = "multiphase/twoPhaseEulerFoam/laminar/fluidisedBed"
 
 HEADER = (
@@ -201,42 +203,16 @@ def run_solver(case: Path, run_foam, np_ranks: int = 1,
                     timeout=timeout)
 
 
-def read_table(path: Path) -> np.ndarray:
-    """Whitespace table with # comments (bedMonitor.dat, frameMotion.dat)."""
-    rows = [ln.split() for ln in path.read_text().splitlines()
-            if ln.strip() and not ln.lstrip().startswith("#")]
-    return np.array(rows, dtype=float)
-
-
 def bed_monitor(case: Path) -> dict[str, np.ndarray]:
-    d = read_table(case / "postProcessing" / "bed" / "0" / "bedMonitor.dat")
-    names = ["t", "p_bottom", "p_top", "dp", "Vs", "Ms", "hInventory",
-             "hThreshold"]
-    return {n: d[:, i] for i, n in enumerate(names)}
+    """The bedMonitor columns by name (vibrobed.readers), the time also as ``t``."""
+    d = read_bed_monitor(case, "bed")
+    return dict(d, t=d["Time"])
 
 
 def frame_motion(case: Path) -> dict[str, np.ndarray]:
-    d = read_table(case / "postProcessing" / "frameMotion" / "0"
-                   / "frameMotion.dat")
-    return {"t": d[:, 0], "x": d[:, 1:4], "v": d[:, 4:7], "a": d[:, 7:10],
-            "gEff": d[:, 10:13]}
-
-
-def read_field(path: Path) -> np.ndarray:
-    """internalField of an ascii OpenFOAM volField (uniform or nonuniform)."""
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+(\([^)]*\)|[^;]+);", text)
-    if m:
-        return np.array(m.group(1).strip("()").split(), dtype=float)
-    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(",
-                  text)
-    assert m, f"no internalField in {path}"
-    n = int(m.group(2))
-    body = text[m.end():]
-    if m.group(1) == "vector":
-        vals = re.findall(r"\(([^()]*)\)", body)[:n]
-        return np.array([v.split() for v in vals], dtype=float)
-    return np.array(body.split(")")[0].split(), dtype=float)[:n]
+    """The frame-motion log as t and (n, 3) arrays x, v, a, gEff (vibrobed.readers)."""
+    d = read_frame_motion(case)
+    return {"t": d["t"], **{q: frame_motion_vectors(d, q) for q in ("x", "v", "a", "gEff")}}
 
 
 def latest_time(case: Path) -> str:
