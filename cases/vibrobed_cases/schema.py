@@ -213,6 +213,15 @@ SCHEMA: dict[str, Section] = {
         "dumps_per_period": Key((int,), 8, "LIGGGHTS particle VTK dumps per period (0 = none)",
                                 "-", min=0),
     }),
+    "output": Section(optional=True, absent="left out, the frames hold the solids (or void) "
+                      "fraction only",
+                      doc="extra fields in the frames, for `vibrobed mechanism`", keys={
+        "solids_pressure": Key((bool,), False, "two-fluid: the solidsPressure function object "
+                               "(pKin, pFric, ps of the particles) and Theta in the vtkWrite "
+                               "frames; CFD-DEM: LIGGGHTS per-particle stress dumps "
+                               "(post/stress/stress_*.vtp) and contact-force dumps "
+                               "(post/contacts/contacts_*.vtk) at the frame interval"),
+    }),
     "slurm": Section(optional=True, absent="left out, a SLURM job takes these defaults; the "
                      "local runner ignores it", free=("extra",),
                      doc="batch-job settings of `--scheduler slurm` (job.slurm, sweep job "
