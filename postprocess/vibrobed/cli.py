@@ -3,7 +3,7 @@
     vibrobed analyse   <case|source> [--frequency F] --output DIR   correlation + bubbles + figures
     vibrobed correlate <source> --frequency F --output DIR          r(2T), r(T) in the bed window
     vibrobed bubbles   <source> --output DIR                        D_b, u_b, lambda_H, lambda_V
-    vibrobed theory    --Db 0.02 [--eps 0.63] [--h1c H] [--table1]  SPEC §4 model
+    vibrobed theory    --Db 0.02 [--eps 0.63] [--h1c H] [--table1]  docs/physics.md §4 model
     vibrobed plot      frictional|sweep|rt|histogram ...            figures from files
     vibrobed report    DIR... --output report.md                    Markdown summary
 
@@ -257,7 +257,7 @@ def cmd_bubbles(args: argparse.Namespace) -> int:
 def cmd_theory(args: argparse.Namespace) -> int:
     if args.table1:
         rows = theory.table1_model_rows(args.eps, rounded_inputs=args.rounded_inputs)
-        print(f"Table 1 model columns (SPEC §4), eps_s = {args.eps:g}")
+        print(f"Table 1 model columns (docs/physics.md §4), eps_s = {args.eps:g}")
         print(f"{'particles':32s} {'D_b mm':>7s} {'h1c mm':>7s} {'u_b*':>6s} {'(paper)':>7s} "
               f"{'f_rc*':>6s} {'(paper)':>7s} {'h1c* mm':>8s} {'(paper)':>7s}")
         for r in rows:
@@ -271,7 +271,7 @@ def cmd_theory(args: argparse.Namespace) -> int:
         content = theory.model_summary(args.Db, args.eps, args.h1c, args.h, args.C1, args.g)
         units = {"D_b": "m", "u_b_star": "m/s", "h_1c_star": "m", "f_rc_star_model": "Hz", "lambda_V_star": "m",
                  "h_1c": "m", "f_rc_star": "Hz", "bed_height": "m", "f_r_star_bed": "Hz"}
-        print("SPEC §4 model (paper Eqs. 1-8)")
+        print("docs/physics.md §4 model (paper Eqs. 1-8)")
         for key, value in content.items():
             if value is not None:
                 print(f"  {key:16s} {value:10.4g} {units.get(key, '')}")
@@ -387,7 +387,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_output_arguments(p)
     p.set_defaults(handler=cmd_bubbles)
 
-    p = sub.add_parser("theory", help="the analytical resonance model (SPEC §4)",
+    p = sub.add_parser("theory", help="the analytical resonance model (docs/physics.md §4)",
                        description="u_b*, f_r*, lambda_V, h_1,c*, C2, C3 of the paper's Eqs. 1-8.")
     p.add_argument("--Db", type=float, help="bubble diameter D_b [m]")
     p.add_argument("--eps", type=float, default=theory.EPS_S_MEASURED, help="bed solids fraction (default 0.63)")

@@ -95,8 +95,8 @@ def _mean_sd(stat: dict | None, scale: float = 1.0, digits: int = 2) -> str:
 def markdown_report(summaries: Iterable[dict], output: Path, title: str = "vibroBed analysis") -> str:
     """One row per analysed run: structure (r), bubbles, spacings and Table-1 columns."""
     lines = [f"# {title}", "",
-             "r: SPEC §5 Pearson correlation, mean ± sd after spin-up; D_b, λ in mm; u_b in m/s; "
-             "model columns (*) from SPEC §4 with the measured D_b and h_1,c = λ_V − D_b.", "",
+             "r: docs/physics.md §5 Pearson correlation, mean ± sd after spin-up; D_b, λ in mm; u_b in m/s; "
+             "model columns (*) from docs/physics.md §4 with the measured D_b and h_1,c = λ_V − D_b.", "",
              "| run | r(2T) | r(T) | D_b | u_b | u_b* | λ_H | λ_V | bubbles/row | h_1,c | h_1,c* | f_r,c* Hz |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     figures = []

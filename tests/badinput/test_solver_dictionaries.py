@@ -1,4 +1,4 @@
-"""Bad input to vibratedTwoPhaseEulerFoam stops with a message naming the entry (issue 9).
+"""Bad input to vibratedTwoPhaseEulerFoam stops with a message naming the entry.
 
 Not repeated here (already in tests/frictionalStressModels/test_bad_dictionaries.py): frictional
 coefficients missing or out of range.  Added: unknown model names (frictional, frame motion, drag),

@@ -1,7 +1,7 @@
 """vibroBed benchmark: speed and memory of the post-processing (figures, not pass/fail).
 
 Frames of 400 x 700 pixels (0.2 x 0.35 m at 0.5 mm) of the synthetic
-triangular lattice; targets (issue 7): >= 500 frames/s for r, >= 100 frames/s
+triangular lattice; targets: >= 500 frames/s for r, >= 100 frames/s
 for bubble statistics, memory flat in the number of frames.  VTK reading
 (vtkWrite-like multiblock files sampled onto the pixel grid) is timed apart.
 Run: tests/run --benchmarks, or pytest -m benchmark -s tests/benchmarks/test_postprocess_speed.py

@@ -1,6 +1,6 @@
 """vibroBed benchmarks of vibratedTwoPhaseEulerFoam (report figures, not
 tests): run time against the stock twoPhaseEulerFoam on the fluidisedBed
-tutorial, and time per simulated second of a vibrated bed at the SPEC
+tutorial, and time per simulated second of a vibrated bed at the paper's
 operating point on 1 and 2 ranks.
 
 License: GPL-3.0-or-later
@@ -82,7 +82,7 @@ def test_runtime_ratio_against_stock(foam_env, run_foam, tmp_path):
 
 
 def _operating_point(env, dst: Path, periods: float, model: str) -> Path:
-    """SPEC section 1: 0.2 x 0.35 m, h0 0.10 m, 238 um, 2500 kg/m3,
+    """The default bed: 0.2 x 0.35 m, h0 0.10 m, 238 um, 2500 kg/m3,
     U = 1.4 x 0.046 m/s, 5 Hz, 4.5 mm; 5 mm cells, isothermal."""
     libs = (["libvibroBedFrictionalStressModels.so"]
             if model == "GuoBoyce" else [])

@@ -117,9 +117,9 @@ def test_resolved_parameters_of_the_paper_case():
     p = load(EXAMPLE)
     r = p.resolved
     assert math.isclose(r["Gamma"], 4.5e-3 * (2 * math.pi * 5) ** 2 / 9.81, rel_tol=1e-12)
-    assert abs(r["Gamma"] - 0.45) < 0.005                      # SPEC 2: 0.45 at 4.5 mm
+    assert abs(r["Gamma"] - 0.45) < 0.005                      # docs/physics.md §2: 0.45 at 4.5 mm
     assert abs(load(EXAMPLE, ["vibration.amplitude=8e-3"]).resolved["Gamma"] - 0.80) < 0.01
-    # SPEC 4 Eq. 1 at h0 = 0.1 m, eps_s = 0.63
+    # docs/physics.md §4 Eq. 1 at h0 = 0.1 m, eps_s = 0.63
     assert math.isclose(r["f_r_star"], math.sqrt(9.81 / 0.1 * 1.63 / 0.37) / (2 * math.pi),
                         rel_tol=1e-12)
     assert abs(r["f_r_star"] - 3.31) < 0.01

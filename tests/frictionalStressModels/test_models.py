@@ -1,4 +1,4 @@
-"""Cell-by-cell checks of the frictional-stress models against SPEC §3.
+"""Cell-by-cell checks of the frictional-stress models against docs/physics.md §3.
 
 The C++ application testFrictionalStressModels evaluates each model on a row of
 cells of a real twoPhaseEulerFoam phaseModel (through the same calls

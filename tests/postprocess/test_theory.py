@@ -1,4 +1,4 @@
-"""vibroBed tests: SPEC §4 model (paper Eqs. 1-8), Table 1, Wen-Yu and Ergun.
+"""vibroBed tests: docs/physics.md §4 model (paper Eqs. 1-8), Table 1, Wen-Yu and Ergun.
 
 License: GPL-3.0-or-later
 """

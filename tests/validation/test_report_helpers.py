@@ -23,7 +23,7 @@ def test_lattice_is_rows():
 
 
 def test_high_r_at_both_lags_is_not_rows():
-    # SPEC 5: a pulsing bed repeats every period too: r(2T) alone is no proof
+    # docs/physics.md §5: a pulsing bed repeats every period too: r(2T) alone is no proof
     assert rep.verdict(rep.metrics(summary(0.95, 0.93))) == "no rows"
 
 

@@ -1,7 +1,7 @@
 /*---------------------------------------------------------------------------*\
     vibroBed: vibratedTwoPhaseEulerFoam - stop with the cause when the phase
     fraction solve leaves [0, 1) or produces NaN/Inf, or compacts the bed
-    far above alphaMax (createStabilityChecks.H: alpha1Ceiling) (issue 9).
+    far above alphaMax (createStabilityChecks.H: alpha1Ceiling).
     twoPhaseSystem::solve clips an unbounded implicit solution to [0, 1]; a
     cell at alpha.particles = 1 holds no gas, and the drag model's 1/alpha.air
     terms then end the run with a floating-point exception and no message.  The usual cause is a solids pressure too stiff for the implicit

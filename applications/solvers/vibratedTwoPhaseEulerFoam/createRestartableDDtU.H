@@ -1,7 +1,7 @@
 /*---------------------------------------------------------------------------*\
     vibroBed: vibratedTwoPhaseEulerFoam - the phase accelerations DDtU1/DDtU2
     of the virtual-mass force, written with the fields and read back on a
-    restart (issue 9): the first step after a restart then uses the same
+    restart: the first step after a restart then uses the same
     dU/dt as the uninterrupted run instead of a zero time derivative.
     License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/

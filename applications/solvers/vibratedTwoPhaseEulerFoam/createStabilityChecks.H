@@ -1,6 +1,6 @@
 /*---------------------------------------------------------------------------*\
     vibroBed: vibratedTwoPhaseEulerFoam - values the stability checks report
-    (checkAlphaBounds.H, issue 9)
+    (checkAlphaBounds.H)
     License: GPL-3.0-or-later
 \*---------------------------------------------------------------------------*/
 

@@ -1,6 +1,6 @@
 /*---------------------------------------------------------------------------*\
     vibroBed: vibratedTwoPhaseEulerFoam - state a restarted run needs before
-    its first step (issue 9, "nothing lost").
+    its first step ("nothing lost").
     Upstream twoPhaseEulerFoam restarts lose state (measured on the 8 x 16
     bed at Gamma 1.5, restart after 60 steps, 60 more steps: 3e-3 of the
     range in Theta, 1.3e-3 in U.particles, 4e-4 in alpha):

@@ -60,7 +60,7 @@ int main(int argc, char *argv[])
     (
         "dict", "file",
         "kineticTheoryCoeffs-style dictionary, or a turbulenceProperties.<phase>"
-        " file (default: built-in SPEC defaults for all models)"
+        " file (default: built-in default coefficients for all models)"
     );
     argList::addOption("alphaMax", "value", "override alphaMax");
     argList::addOption

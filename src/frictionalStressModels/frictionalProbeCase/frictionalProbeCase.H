@@ -286,7 +286,7 @@ public:
 
     // Static functions
 
-        //- Built-in kineticTheoryCoeffs-style dictionary with the SPEC
+        //- Built-in kineticTheoryCoeffs-style dictionary with the default
         //  defaults for all vibroBed and upstream frictional models
         static dictionary defaultModelDict()
         {

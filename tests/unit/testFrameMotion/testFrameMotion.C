@@ -114,7 +114,7 @@ int main(int argc, char *argv[])
             );
             close("sin a off-axis", m->acceleration(t).x(), 0, 1e-15);
         }
-        // Gamma = A w^2/g = 0.4527 at the SPEC operating point; at the
+        // Gamma = A w^2/g = 0.4527 at the paper's operating point; at the
         // displacement maximum a = -A w^2 e_v, so |g_eff| = g (1 - Gamma)
         const vector g(0, -9.81, 0);
         const scalar tTop = (pi/2 - phi)/w;

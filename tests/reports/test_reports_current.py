@@ -1,0 +1,89 @@
+"""vibroBed: generated reports cannot go stale silently.
+
+Each report the validation and stability tools write records the commit it was made from
+(vibrobed.provenance).  A report is current while the code paths that produce its figures did not
+change after that commit; otherwise it must carry an "Out of date since <commit>" banner at its top
+that lists the figures.  Checked on the committed reports and on a scratch git repository.
+
+License: GPL-3.0-or-later
+"""
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from vibrobed import provenance
+
+REPO = Path(__file__).resolve().parents[2]
+GENERATED = ("validation.md", "error-vs-runtime.md", "stability.md", "stability-full.md")
+
+
+def _git_available() -> bool:
+    return subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True).returncode == 0
+
+
+@pytest.mark.skipif(not _git_available(), reason="not a git checkout")
+@pytest.mark.parametrize("name", GENERATED)
+def test_report_is_current_or_says_what_is_out_of_date(name):
+    state = provenance.report_state(REPO / "docs" / "reports" / name, REPO)
+    assert state.commit, f"{name}: no '<!-- vibrobed-report commit=... -->' marker"
+    assert state.honest, (
+        f"{name} was made from {state.commit[:7]}, and since then {len(state.changed)} files of "
+        f"{', '.join(provenance.CODE_PATHS)} changed (e.g. {', '.join(state.changed[:3])}): "
+        "regenerate it, or add the out-of-date banner (vibrobed.provenance.out_of_date_banner) "
+        "naming the figures")
+    if state.banner_commit:
+        assert state.commit.startswith(state.banner_commit) or state.banner_commit in state.commit
+
+
+def _git(repo: Path, *args: str) -> str:
+    return subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=repo,
+                          check=True, capture_output=True, text=True).stdout.strip()
+
+
+def test_state_follows_code_changes_after_the_recorded_commit(tmp_path):
+    repo = tmp_path / "repo"
+    (repo / "src").mkdir(parents=True)
+    (repo / "docs").mkdir()
+    _git(repo, "init", "-q")
+    (repo / "src" / "model.C").write_text("a\n")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "one")
+    report = repo / "docs" / "r.md"
+    report.write_text(f"# R\n\n{provenance.provenance_line(repo)}\n\n| r | 0.7 |\n")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "report")
+    state = provenance.report_state(report, repo)
+    assert state.current and state.honest                  # nothing changed since
+    (repo / "docs" / "other.md").write_text("prose\n")      # not a code path
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "docs")
+    assert provenance.report_state(report, repo).current
+    (repo / "src" / "model.C").write_text("b\n")            # the code changes
+    _git(repo, "commit", "-qam", "code")
+    state = provenance.report_state(report, repo)
+    assert not state.current and not state.honest and state.changed == ["src/model.C"]
+    text = report.read_text().replace("# R\n", "# R\n\n" + provenance.out_of_date_banner(
+        state.commit, "r in the table.", "the model changed.") + "\n", 1)
+    report.write_text(text)
+    state = provenance.report_state(report, repo)
+    assert not state.current and state.honest and state.banner_figures == "r in the table."
+    report.write_text(text.replace("Figures out of date: r in the table.", "Figures out of date: "))
+    assert not provenance.report_state(report, repo).honest   # a banner must name the figures
+    report.write_text("# R\n")
+    assert not provenance.report_state(report, repo).honest   # no marker: not honest
+
+
+def test_unknown_commit_is_refused(tmp_path):
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    _git(repo, "init", "-q")
+    (repo / "f").write_text("x")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "one")
+    report = repo / "r.md"
+    report.write_text("<!-- vibrobed-report commit=deadbeefdeadbeef -->\n")
+    with pytest.raises(ValueError, match="not in this checkout"):
+        provenance.report_state(report, repo)
