@@ -170,4 +170,4 @@ def test_two_fluid_solver_follows_the_table(tmp_path, run_foam):
     w = 2 * math.pi * F
     # linear interpolation of 200 samples per period: error <= A (w h)^2 / 8 = 2.2e-7 m
     assert np.max(np.abs(fm["x_y"] - A * np.sin(w * fm["t"]))) < 1e-6
-    assert max(abs(r[k]) for r in rows for k in (1, 3)) == 0
+    assert np.max(np.abs(np.r_[fm["x_x"], fm["x_z"]])) == 0
