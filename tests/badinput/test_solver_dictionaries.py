@@ -15,9 +15,11 @@ from pathlib import Path
 
 import pytest
 
+from vibrobed.stability.scenes import REDUCED_BASE
+
 pytestmark = pytest.mark.foam
 
-BASE = Path(__file__).resolve().parents[1] / "stability" / "base.toml"
+BASE = REDUCED_BASE                  # the stability suite's reduced bed (package data)
 
 
 @pytest.fixture(scope="module")

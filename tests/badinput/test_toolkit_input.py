@@ -16,8 +16,10 @@ from pathlib import Path
 
 import pytest
 
+from vibrobed.stability.scenes import REDUCED_BASE
+
 HERE = Path(__file__).resolve().parent
-BASE = HERE.parent / "stability" / "base.toml"
+BASE = REDUCED_BASE                  # the stability suite's reduced bed (package data)
 sys.path.insert(0, str(HERE.parent / "postprocess"))
 
 from vtk_cases import write_vtkwrite_series  # noqa: E402  (tests/postprocess helper)

@@ -2,7 +2,7 @@
 as if it had not been interrupted (frame-motion phase, time-step state and fields restored).
 
 Continuous 0 -> 2t against 0 -> t, then restart t -> 2t (startFrom latestTime), on a generated
-reduced bed (tests/stability/base.toml, 8 x 16 cells, Gamma = 1.51 so that the frame phase
+reduced bed (vibrobed/stability/base.toml, 8 x 16 cells, Gamma = 1.51 so that the frame phase
 matters).  Fields are written in ASCII with 17 digits for the comparison.
 
 License: GPL-3.0-or-later
@@ -17,10 +17,11 @@ import numpy as np
 import pytest
 
 from vibrobed.readers import read_bed_monitor, read_frame_motion, read_internal_field
+from vibrobed.stability.scenes import REDUCED_BASE
 
 pytestmark = pytest.mark.foam
 
-BASE = Path(__file__).resolve().parents[1] / "stability" / "base.toml"
+BASE = REDUCED_BASE                  # the stability suite's reduced bed (package data)
 T_HALF = 0.06   # s, restart time (0.3 periods: the frame is accelerating downwards)
 # Field difference / field range allowed after the restart.  Not bit-identical: upstream
 # twoPhaseEulerFoam keeps state it does not write; the solver rebuilds what it can on a restart
