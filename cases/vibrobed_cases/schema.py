@@ -1,7 +1,7 @@
 """vibroBed: the parameter-file schema (types, ranges, defaults) in one place.
 
 Every key a vibrated-bed parameter file may hold is declared here with its
-type, its default (SPEC section 1 defaults) and its allowed range.  The
+type, its default (the paper's operating point, docs/physics.md) and its allowed range.  The
 validator (``params.py``) and the reference page (``vibrobed-case schema``,
 docs/cases/parameters.md) are both driven by this table.
 
@@ -83,7 +83,7 @@ SCHEMA: dict[str, Section] = {
                          gt=0, lt=1),
         "alpha_init": Key(NUM, 0.58, "solids fraction of the initial bed (below h0)", "-",
                           gt=0, lt=1),
-        "epsilon_s": Key(NUM, 0.63, "bed solids fraction used by the resonance model (SPEC 4 Eq. 1)",
+        "epsilon_s": Key(NUM, 0.63, "bed solids fraction used by the resonance model (Eq. 1, docs/physics.md)",
                          "-", gt=0, lt=1),
         "restitution": Key(NUM, 0.9, "particle-particle restitution coefficient e", "-",
                            gt=0, max=1),
@@ -168,7 +168,7 @@ SCHEMA: dict[str, Section] = {
                                     "-", min=1),
         "max_co": Key(NUM, 0.5, "maximum Courant number", "-", gt=0),
     }),
-    "analysis": Section(doc="post-processing at the end of Allrun (vibrobed analyse, SPEC 5)",
+    "analysis": Section(doc="post-processing at the end of Allrun (vibrobed analyse, docs/physics.md §5)",
                         keys={
         "spin_up_periods": Key(NUM, 5.0, "frames before this many periods are not correlated "
                                "(a run shortened by VIBROBED_END_PERIODS uses less)", "T", min=0),
