@@ -21,6 +21,12 @@ Per run: the ratio of every frame with at least one band, its mean, sd and
 range; a figure of one frame (solids fraction and pressure side by side, same
 window, colour scales stated on the colour bars) in the form of Fig. 6D-F.
 
+For particle dumps, a figure in the form of Fig. 5 (``--zoom``): one row per
+chosen dump time; the particles of the whole bed with the zoom region marked
+in red, the zoomed solids fraction with arrows of the mean particle velocity
+per arrow cell, and the zoomed particles coloured by their summed normal
+contact force over their weight (``demfields.contact_force_over_weight``).
+
 License: GPL-3.0-or-later
 """
 
@@ -28,7 +34,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,6 +43,7 @@ import numpy as np
 from .bubbles import DetectionSettings, check_threshold, detect_bubbles, gas_mask
 from .errors import VibrobedError
 from .frames import Frame, PixelGrid, check_same_grid
+from .readers import TimedFile
 
 #: Colour scale of the solids-fraction panel (as the snapshot strip).
 ALPHA_RANGE = (0.0, 0.65)
@@ -232,6 +239,130 @@ def draw(alpha: Frame, pressure: Frame, found, result: BandRatio, path: Path, pr
 
 
 # --------------------------------------------------------------------------- #
+# Figure (Fig. 5 form): particle snapshot, zoomed solids fraction + velocity, contact force
+# --------------------------------------------------------------------------- #
+
+#: Arrow cells across the zoom region's width in the velocity panel.
+ZOOM_ARROWS = 10
+
+
+@dataclass(frozen=True)
+class ZoomPanel:
+    """What one row of the Fig. 5-form figure shows (all from one dump)."""
+
+    time: float
+    positions: np.ndarray  # N x 3, every particle
+    radii: np.ndarray  # N
+    zoom: PixelGrid  # the zoom region's binning grid
+    alpha: np.ndarray  # solids fraction on ``zoom``
+    arrows: PixelGrid  # the arrow cells
+    velocity: np.ndarray  # (ny, nx, 2) mean particle velocity per arrow cell, NaN where empty
+    inside: np.ndarray  # N, bool: particle centre in the zoom region
+    contact_force: np.ndarray  # N, summed normal contact force / weight
+
+
+def zoom_panel(item: TimedFile, zoom: PixelGrid, slab_thickness: float, rho_p: float,
+               radius_field: str = "radius", stress_field: str = "c_stress", velocity_field: str = "v",
+               arrows_across: int = ZOOM_ARROWS) -> ZoomPanel:
+    """Read one dump and bin it for the Fig. 5-form row (see :class:`ZoomPanel`)."""
+    from . import demfields
+    from .readers import _read_vtk, bin_particles
+
+    particles = _read_vtk(item.path)
+    radii = demfields.read_per_atom(particles, radius_field, 1, item.path.name).ravel()
+    positions = np.asarray(particles.points, dtype=float)
+    stress = demfields.read_per_atom(particles, stress_field, 3, item.path.name)
+    velocity = demfields.read_per_atom(particles, velocity_field, 3, item.path.name)
+    alpha = bin_particles(positions, radii, zoom, slab_thickness)
+    width = zoom.x1 - zoom.x0
+    cell = width / max(1, int(arrows_across))
+    rows = max(1, int(round((zoom.y1 - zoom.y0) / cell)))
+    arrows = PixelGrid(zoom.x0, zoom.x1, zoom.y0, zoom.y0 + rows * cell, cell)
+    mean_velocity = np.stack([demfields.binned_mean(positions, velocity[:, k], arrows) for k in (0, 1)], axis=-1)
+    inside = ((positions[:, 0] >= zoom.x0) & (positions[:, 0] < zoom.x1)
+              & (positions[:, 1] >= zoom.y0) & (positions[:, 1] < zoom.y1))
+    force = demfields.contact_force_over_weight(stress, radii, rho_p)
+    return ZoomPanel(item.time, positions, radii, zoom, alpha, arrows, mean_velocity, inside, force)
+
+
+def draw_zoom_figure(panels: Sequence[ZoomPanel], bed: PixelGrid, path: Path) -> dict:
+    """Rows of (bed snapshot with the zoom region, zoomed alpha + velocity arrows, zoomed contact force/weight).
+
+    The contact-force colour scale runs from 0 to the 99th percentile of the zoomed particles of
+    all rows (one scale for every row); returns the colour scales and the arrow scale.
+    """
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle, Rectangle
+
+    from .plots import _figure, _save
+
+    if not panels:
+        raise VibrobedError("no dumps for the zoom figure")
+    zoom = panels[0].zoom
+    shown = np.concatenate([p.contact_force[p.inside] for p in panels])
+    f_max = float(np.percentile(shown, PRESSURE_PERCENTILE)) if shown.size else 1.0
+    f_max = f_max if f_max > 0 else 1.0
+    speeds = np.concatenate([np.hypot(p.velocity[..., 0], p.velocity[..., 1]).ravel() for p in panels])
+    speeds = speeds[np.isfinite(speeds)]
+    v_ref = float(speeds.max()) if speeds.size and speeds.max() > 0 else 1.0
+    bed_aspect = (bed.y1 - bed.y0) / (bed.x1 - bed.x0)
+    zoom_aspect = (zoom.y1 - zoom.y0) / (zoom.x1 - zoom.x0)
+    row_height = max(2.2, 2.6 * max(bed_aspect, zoom_aspect) * 0.9)
+    figure = _figure(11.0, row_height * len(panels) + 0.6)
+    axes = np.atleast_2d(figure.subplots(len(panels), 3, squeeze=False))
+    extent = (zoom.x0, zoom.x1, zoom.y0, zoom.y1)
+    for row, panel in zip(axes, panels):
+        snapshot, fraction, force = row
+        circles = [Circle((x, y), r) for (x, y), r in zip(panel.positions[:, :2], panel.radii)]
+        snapshot.add_collection(PatchCollection(circles, facecolor="0.55", edgecolor="none"))
+        snapshot.add_patch(Rectangle((zoom.x0, zoom.y0), zoom.x1 - zoom.x0, zoom.y1 - zoom.y0, fill=False,
+                                     edgecolor="red", linewidth=1.2))
+        snapshot.set_xlim(bed.x0, bed.x1)
+        snapshot.set_ylim(bed.y0, bed.y1)
+        snapshot.set_aspect("equal")
+        snapshot.set_ylabel("y [m]")
+        snapshot.set_title(f"t = {panel.time:.3f} s, {panel.radii.size} particles", fontsize=8)
+        image = fraction.imshow(panel.alpha, origin="lower", extent=extent, cmap="Greys",
+                                vmin=ALPHA_RANGE[0], vmax=ALPHA_RANGE[1])
+        gx, gy = np.meshgrid(panel.arrows.x_centres(), panel.arrows.y_centres())
+        fraction.quiver(gx, gy, panel.velocity[..., 0], panel.velocity[..., 1], color="tab:blue",
+                        angles="xy", scale_units="xy", scale=v_ref / panel.arrows.pixel_size, width=0.006)
+        fraction.set_title(f"solids fraction, particle velocity (longest arrow {v_ref:.2g} m/s)", fontsize=7)
+        figure.colorbar(image, ax=fraction, label=f"solids fraction ({ALPHA_RANGE[0]:g}-{ALPHA_RANGE[1]:g})")
+        zoomed = [Circle((x, y), r) for (x, y), r in zip(panel.positions[panel.inside, :2],
+                                                          panel.radii[panel.inside])]
+        collection = PatchCollection(zoomed, cmap="inferno", edgecolor="none")
+        collection.set_array(panel.contact_force[panel.inside])
+        collection.set_clim(0.0, f_max)
+        force.add_collection(collection)
+        force.set_facecolor("0.85")
+        force.set_title("contact force / weight", fontsize=8)
+        figure.colorbar(collection, ax=force, label=f"sum F_n / (m g), scale 0-{f_max:.3g}")
+        for ax in (fraction, force):
+            ax.set_xlim(zoom.x0, zoom.x1)
+            ax.set_ylim(zoom.y0, zoom.y1)
+            ax.set_aspect("equal")
+    for ax in axes[-1]:
+        ax.set_xlabel("x [m]")
+    figure.tight_layout()
+    _save(figure, path)
+    return {"solids_fraction": list(ALPHA_RANGE), "contact_force_over_weight": [0.0, f_max],
+            "contact_force_scale": f"0 to the {PRESSURE_PERCENTILE:g}th percentile of the zoomed particles",
+            "longest_arrow_m_s": v_ref}
+
+
+def zoom_times(times: Sequence[float], requested: Sequence[float] | None, figure_time: float | None) -> list[int]:
+    """Indices of the dumps to draw: those nearest the requested times, else the figure frame and the next."""
+    if not times:
+        raise VibrobedError("missing frames: no dumps for the zoom figure")
+    values = np.asarray(times, dtype=float)
+    if requested:
+        return [int(np.argmin(np.abs(values - t))) for t in requested]
+    first = int(np.argmin(np.abs(values - figure_time))) if figure_time is not None else 0
+    return [first] + ([first + 1] if first + 1 < values.size else [])
+
+
+# --------------------------------------------------------------------------- #
 # Command line: vibrobed mechanism CASE --pressure-field NAME -o DIR
 # --------------------------------------------------------------------------- #
 
@@ -261,6 +392,16 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--contact-force", type=float, metavar="RHO_P",
                    help="LIGGGHTS: measure the mean contact force over weight per bin (paper Fig. 5, from the "
                         "stress array) instead of the pressure; RHO_P = particle density [kg/m3]")
+    p.add_argument("--zoom", type=float, nargs=4, metavar=("X0", "X1", "Y0", "Y1"),
+                   help="LIGGGHTS: also draw the Fig. 5-form figure (zoom.png) of this region [m]: bed snapshot, "
+                        "zoomed solids fraction with particle-velocity arrows, zoomed contact force over weight")
+    p.add_argument("--zoom-times", type=float, nargs="+", metavar="T",
+                   help="dump times of the zoom figure's rows (default: the figure frame and the next dump)")
+    p.add_argument("--zoom-pixel-size", type=float, help="binning cell of the zoomed solids fraction "
+                   "(default --pixel-size)")
+    p.add_argument("--rho-p", type=float, help="LIGGGHTS: particle density for the zoom figure's contact force "
+                   "(default: the --contact-force value)")
+    p.add_argument("--velocity-field", default="v", help="LIGGGHTS: per-particle velocity array (default v)")
     p.add_argument("--start", type=float, default=-math.inf, help="first frame time [s]")
     p.add_argument("--end", type=float, default=math.inf, help="last frame time [s]")
     p.add_argument("--spin-up", type=float, default=0.0, help="ignore frames before this time [s] (default 0)")
@@ -310,6 +451,26 @@ def _pairs(args: argparse.Namespace) -> tuple[Iterator[tuple[Frame, Frame]], str
     return paired(alpha, pressure), f"{alpha.description}; {pressure.description}"
 
 
+def _zoom_figure(args: argparse.Namespace, path: Path, figure_time: float | None) -> dict:
+    from . import readers
+
+    rho_p = args.rho_p if args.rho_p is not None else args.contact_force
+    if rho_p is None or not rho_p > 0:
+        raise VibrobedError("--zoom needs the particle density: --rho-p RHO_P (or --contact-force RHO_P)")
+    x0, x1, y0, y1 = args.zoom
+    zoom = PixelGrid(x0, x1, y0, y1, args.zoom_pixel_size or args.pixel_size)
+    timed = [t for t in readers.liggghts_timed_files(args.series or args.source, args.dem_timestep)
+             if args.start <= t.time <= args.end]
+    chosen = [timed[k] for k in zoom_times([t.time for t in timed], args.zoom_times, figure_time)]
+    panels = [zoom_panel(item, zoom, args.slab_thickness, rho_p, args.radius_field, args.pressure_field,
+                         args.velocity_field) for item in chosen]
+    scales = draw_zoom_figure(panels, PixelGrid(*args.window, args.pixel_size), path)
+    return {"region": list(args.zoom), "times": [p.time for p in panels], "rho_p": rho_p,
+            "zoom_mean_contact_force_over_weight": [float(p.contact_force[p.inside].mean()) if p.inside.any()
+                                                    else None for p in panels],
+            "colour_scales": scales}
+
+
 def cmd_mechanism(args: argparse.Namespace) -> int:
     from .report import prepare_output_dir, write_csv, write_json
 
@@ -319,6 +480,8 @@ def cmd_mechanism(args: argparse.Namespace) -> int:
         depth_diameters=args.depth, spin_up=args.spin_up)
     if not args.depth > 0:
         raise VibrobedError(f"--depth must be positive, got {args.depth}")
+    if args.zoom is not None and (args.kind == "openfoam" or args.window is None or args.pixel_size is None):
+        raise VibrobedError("--zoom draws particle dumps: it needs --kind liggghts, --window and --pixel-size")
     pairs, description = _pairs(args)
     output = prepare_output_dir(args.output, args.overwrite)
     result = measure(pairs, settings)
@@ -335,6 +498,9 @@ def cmd_mechanism(args: argparse.Namespace) -> int:
                                         args.pressure_field, args.depth, unit)
         summary["figure_time"] = alpha.time
         summary["figures"].append("mechanism.png")
+    if args.zoom is not None:
+        summary["zoom"] = _zoom_figure(args, output / "zoom.png", summary.get("figure_time"))
+        summary["figures"].append("zoom.png")
     write_json(output / "mechanism.json", summary)
     ratio = summary["ratio"]
     if ratio["mean"] is None:

@@ -174,3 +174,77 @@ def test_cli_on_vtk_frames_writes_json_csv_and_figure(tmp_path, capsys):
     with pytest.raises(SystemExit) as stop:
         main(["mechanism", str(case), "-o", str(tmp_path / "o3")])
     assert stop.value.code == 2
+
+
+# --------------------------------------------------------------------------- #
+# Fig. 5-form zoom figure from particle dumps
+# --------------------------------------------------------------------------- #
+
+LATTICE = 1e-3  # simple-cubic spacing of the dumped particles
+RADIUS = 0.45e-3
+SLAB = 4e-3
+
+
+def _dumped_bed(tmp_path: Path, steps=(0, 100, 200)) -> tuple[Path, np.ndarray]:
+    """A 40 x 40 x 4 lattice with an 8 mm void; the left half moves down-right, the right half up;
+    each particle's stress trace gives 1 + (row index) weights of contact force."""
+    i, j, k = np.meshgrid(np.arange(40), np.arange(40), np.arange(4), indexing="ij")
+    positions = np.column_stack([(i.ravel() + 0.5) * LATTICE, (j.ravel() + 0.5) * LATTICE,
+                                 (k.ravel() + 0.5) * LATTICE])
+    x, y = positions[:, 0], positions[:, 1]
+    keep = ~((x > 0.016) & (x < 0.024) & (y > 0.020) & (y < 0.028))
+    positions = positions[keep]
+    x, y = positions[:, 0], positions[:, 1]
+    velocity = np.where((x < 0.02)[:, None], [0.01, -0.02, 0.0], [0.0, 0.03, 0.0])
+    weight = 2500.0 * 4.0 / 3.0 * math.pi * RADIUS**3 * 9.81
+    ratio = 1.0 + np.floor(y / LATTICE)
+    stress = np.zeros((len(positions), 6))
+    stress[:, :3] = -(ratio * RADIUS * weight / 3.0)[:, None]  # -tr(s) = r W x ratio
+    post = tmp_path / "post"
+    post.mkdir()
+    for step in steps:
+        cloud = pv.PolyData(positions)
+        cloud.point_data["radius"] = np.full(len(positions), RADIUS)
+        cloud.point_data["v"] = velocity
+        cloud.point_data["c_stress[1-6]"] = stress
+        cloud.save(post / f"stress_{step}.vtp")
+    return post, ratio
+
+
+def test_zoom_panel_bins_the_zoom_region_and_keeps_particle_values(tmp_path):
+    from vibrobed.mechanism import zoom_panel
+    from vibrobed.readers import TimedFile
+
+    post, ratio = _dumped_bed(tmp_path, steps=(0,))
+    zoom = PixelGrid(0.010, 0.030, 0.004, 0.016, 2e-3)  # below the void, 10 x 6 bins
+    panel = zoom_panel(TimedFile(0.0, post / "stress_0.vtp"), zoom, SLAB, 2500.0)
+    full = 16 * 4.0 / 3.0 * math.pi * RADIUS**3 / (zoom.pixel_area * SLAB)  # 2 x 2 x 4 particles per bin
+    assert panel.alpha == pytest.approx(np.full(zoom.shape, full), rel=1e-12)
+    # arrow cells of 2 mm: the left five columns move (0.01, -0.02), the right five (0, 0.03)
+    assert panel.arrows.shape == (6, 10)
+    assert panel.velocity[:, :5] == pytest.approx(np.broadcast_to([0.01, -0.02], (6, 5, 2)))
+    assert panel.velocity[:, 5:] == pytest.approx(np.broadcast_to([0.0, 0.03], (6, 5, 2)))
+    assert panel.inside.sum() == 20 * 12 * 4
+    assert panel.contact_force == pytest.approx(ratio, rel=1e-12)
+
+
+def test_mechanism_draws_the_zoom_figure_of_two_dumps(tmp_path):
+    post, _ = _dumped_bed(tmp_path)
+    out = tmp_path / "out"
+    args = ["mechanism", str(post), "--kind", "liggghts", "--pressure-field", "c_stress", "--contact-force", "2500",
+            "--window", "0", "0.04", "0", "0.04", "--pixel-size", "2e-3", "--slab-thickness", str(SLAB),
+            "--dem-timestep", "1e-5", "--zoom", "0.010", "0.030", "0.004", "0.016", "-o", str(out)]
+    assert main(args) == 0
+    content = json.loads((out / "mechanism.json").read_text())
+    assert content["figures"] == ["mechanism.png", "zoom.png"]
+    assert (out / "zoom.png").stat().st_size > 10_000
+    zoom = content["zoom"]
+    # the figure frame (the first with the most bands, t = 0) and the next dump
+    assert zoom["times"] == pytest.approx([0.0, 1e-3])
+    # zoomed rows 4..15: the mean of 1 + row index is 10.5
+    assert zoom["zoom_mean_contact_force_over_weight"] == pytest.approx([10.5, 10.5])
+    assert zoom["colour_scales"]["longest_arrow_m_s"] == pytest.approx(0.03)  # the right half, upwards
+    assert main([*args[:-2], "--zoom-times", "0.002", "-o", str(tmp_path / "out2")]) == 0
+    assert json.loads((tmp_path / "out2" / "mechanism.json").read_text())["zoom"]["times"] == pytest.approx([2e-3])
+    # a zoom figure needs the particle density and particle dumps
+    assert main([a for a in args if a not in ("--contact-force", "2500")][:-2] + ["-o", str(tmp_path / "o3")]) == 1
