@@ -37,6 +37,7 @@ import jinja2
 from . import generator
 from .params import Params
 from .schema import SCHEMA
+from .sweep import MARKER, Sweep, SweepCase, load_sweep, write_table
 
 TEMPLATE_DIR = Path(__file__).parent / "templates" / "slurm"
 JOB_FILE = "job.slurm"
@@ -154,7 +155,7 @@ def _run(cmd: list[str], timeout: float = 60) -> subprocess.CompletedProcess:
                          "apt-get install slurm-client)") from None
 
 
-def sbatch(script: Path, cwd: Path) -> str:
+def sbatch(script: Path) -> str:
     """Submit a batch script; returns the job id."""
     proc = _run(["sbatch", "--parsable", str(script)])
     if proc.returncode != 0:
@@ -256,7 +257,6 @@ def progress(case: Path) -> str:
 
 def case_state(case: Path, digest: str | None, jobs: dict[str, str]) -> CaseState:
     """Where a case stands: queue first, then the case's markers, then sacct/scontrol."""
-    from .sweep import MARKER
     submitted = _read_json(case / SUBMITTED_FILE)
     marked, marked_job, rc = _job_marker(case)
     job = marked_job if marked_job and marked_job != "local" else str(submitted.get("job", ""))
@@ -299,19 +299,19 @@ def _manifest_path(output: Path) -> Path:
     return output / "slurm" / MANIFEST
 
 
-def submit_sweep(sweep: Any, overrides: list[str] | None = None, dry_run: bool = False,
+def submit_sweep(sweep: Sweep, overrides: list[str] | None = None, dry_run: bool = False,
                  say: Callable[[str], None] = lambda s: print(s, flush=True)) -> list[str]:
     """Generate and submit every case neither finished nor queued; returns the job ids
     (arrays, then the tabulation job).  A cancelled case whose parameters are unchanged
     restarts from its last written time; a failed or changed one starts afresh."""
-    from .sweep import MARKER, write_table
     output = sweep.output.resolve()
     if not dry_run and not available():
         raise SlurmError("sbatch/squeue not found: --scheduler slurm needs a SLURM login node "
                          "(or use the default --scheduler local)")
     # a real submission must know the queue (or it would submit a queued case twice)
     jobs = queue_or_empty(say) if dry_run else queue()
-    todo, states = [], {}
+    todo: list[SweepCase] = []
+    states: dict[str, CaseState] = {}
     for c in sweep.cases:
         st = case_state(c.path, c.digest, jobs) if c.path.exists() else CaseState("not submitted")
         states[c.name] = st
@@ -347,10 +347,11 @@ def submit_sweep(sweep: Any, overrides: list[str] | None = None, dry_run: bool =
     manifest["overrides"] = list(overrides or [])
     rnd = len(manifest["submissions"]) + 1
     env = _jinja()
-    groups: dict[str, list[Any]] = {}
+    groups: dict[str, list[SweepCase]] = {}
     for c in todo:
         groups.setdefault(header_key(c.params), []).append(c)
-    arrays, scripts = [], []
+    arrays: list[str] = []
+    scripts: list[tuple[Path, list[SweepCase]]] = []
     for g, cases in enumerate(groups.values(), start=1):
         s = settings(cases[0].params.values)
         script = output / "slurm" / f"run-{rnd}" f"{'-' + str(g) if len(groups) > 1 else ''}.sbatch"
@@ -365,7 +366,7 @@ def submit_sweep(sweep: Any, overrides: list[str] | None = None, dry_run: bool =
             say(f"[dry run] {script} ({len(cases)} case(s)) not submitted")
         return []
     for script, cases in scripts:
-        array = sbatch(script, output)
+        array = sbatch(script)
         arrays.append(array)
         for i, c in enumerate(cases):
             (c.path / STATE_FILE).unlink(missing_ok=True)
@@ -379,7 +380,7 @@ def submit_sweep(sweep: Any, overrides: list[str] | None = None, dry_run: bool =
         sweep_name=sweep.source.stem, round=rnd, after=arrays, table=str(sweep.table.resolve()),
         s=s, log_dir=str(logs), job_name=job_name(sweep.source.stem) + "-table",
         environment=_environment(s), python=sys.executable, sweep_dir=str(output)))
-    table_job = sbatch(table_script, output)
+    table_job = sbatch(table_script)
     say(f"table job {table_job} after {', '.join(arrays)}: writes {sweep.table}")
     manifest["submissions"].append({"round": rnd, "arrays": arrays, "table_job": table_job,
                                     "cases": [c.name for c in todo],
@@ -388,9 +389,8 @@ def submit_sweep(sweep: Any, overrides: list[str] | None = None, dry_run: bool =
     return [*arrays, table_job]
 
 
-def load_manifest_sweep(sweep_dir: str | Path) -> Any:
+def load_manifest_sweep(sweep_dir: str | Path) -> Sweep:
     """The sweep a sweep folder was submitted from (its sweep.json)."""
-    from .sweep import load_sweep
     manifest = _read_json(_manifest_path(Path(sweep_dir)))
     if not manifest.get("sweep"):
         raise SlurmError(f"{_manifest_path(Path(sweep_dir))}: not found or unreadable (not a "
@@ -398,7 +398,7 @@ def load_manifest_sweep(sweep_dir: str | Path) -> Any:
     return load_sweep(manifest["sweep"], manifest.get("overrides", []))
 
 
-def sweep_states(sweep: Any) -> dict[str, CaseState]:
+def sweep_states(sweep: Sweep) -> dict[str, CaseState]:
     jobs = queue_or_empty()
     return {c.name: (case_state(c.path, c.digest, jobs) if c.path.exists()
                      else CaseState("not submitted")) for c in sweep.cases}
@@ -406,7 +406,6 @@ def sweep_states(sweep: Any) -> dict[str, CaseState]:
 
 def tabulate(sweep_dir: str | Path) -> Path:
     """The table of a submitted sweep, each row with the case's state (the tabulation job)."""
-    from .sweep import write_table
     sweep = load_manifest_sweep(sweep_dir)
     states = sweep_states(sweep)
     for c in sweep.cases:
