@@ -64,6 +64,10 @@ def test_job_script_of_a_multi_node_case(tmp_path):
     assert "#SBATCH --ntasks=1" in serial and "--nodes" not in serial
     assert "runParallel" not in serial and "runApplication -append" in serial
     assert slurm.default_environment() in serial
+    # a CFD-DEM case analyses the gas fraction and is not reconstructed, like its Allrun
+    dem = slurm.job_script(params('case.solver="cfd-dem"', "vibration.start=0.1"), tmp_path / "d")
+    assert "--field voidfraction --field-is-gas-fraction" in dem and "reconstructPar" not in dem
+    assert "--field voidfraction" not in text and "reconstructPar -latestTime" in text
     # the script is valid bash
     (tmp_path / "job.slurm").write_text(text)
     assert subprocess.run(["bash", "-n", str(tmp_path / "job.slurm")]).returncode == 0

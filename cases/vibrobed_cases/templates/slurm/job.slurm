@@ -51,7 +51,9 @@ else
 {% if p.run.ranks > 1 %}
     runParallel -append $(getApplication)
     rc=$?
+{% if p.case.solver == "tfm" %}
     [ $rc -eq 0 ] && runApplication -overwrite reconstructPar -latestTime
+{% endif %}
 {% else %}
     runApplication -append $(getApplication)
     rc=$?
@@ -61,7 +63,8 @@ else
     then
         spinUp=$(awk -v n="${VIBROBED_END_PERIODS:-{{ p.time.end_periods|n }}}" -v s={{ p.analysis.spin_up_periods|n }} \
             'BEGIN { m = n - 3; if (m < s) s = (m > 0 ? m : 0); printf "%.10g", s*{{ r.period|n }} }')
-        runApplication -overwrite vibrobed analyse . --output analysis --overwrite \
+        runApplication -overwrite vibrobed analyse . {{ "--field voidfraction --field-is-gas-fraction "
+            if p.case.solver == "cfd-dem" }}--output analysis --overwrite \
             --frequency {{ p.vibration.frequency|n }} --spin-up "$spinUp" --threshold {{ p.analysis.threshold|n }}
     fi
 {% endif %}
