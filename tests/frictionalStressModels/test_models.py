@@ -164,3 +164,55 @@ def test_face_averaged_strain_rate_equals_cell_centred_on_a_linear_field(foam_en
     for key in ("Pc", "Pf", "PfPrime"):
         want = np.array([ref.frictional_values(model, a, s, A_MINF, A_MAX)[key] for a in alphas])
         np.testing.assert_allclose(got[key], want, rtol=1e-8, atol=1e-300, err_msg=key)
+
+
+# odd-even (checkerboard) mode: u_y = a (-1)^i on a row of cubes of side 1 mm (the probe's
+# mesh); every x-face then has du_y/dx = 2a/h, the cell-centred (Gauss linear) gradient of an
+# interior cell is 0, and the face average of S:S over its six faces (two x-faces with
+# S:S = 2 (a/h)^2, four side faces without) is (2/3) (a/h)^2, i.e. gammaDot = sqrt(4/3) a/h
+ODD_EVEN_A, PROBE_H = 0.1, 1e-3
+ODD_EVEN_ALPHAS = {"GuoBoyce": [0.52, 0.55, 0.58, 0.6, 0.61, 0.6, 0.58, 0.55],
+                   # below the 100 Pa s viscosity cap both at rest and with the mode
+                   "SrivastavaSundaresan": [0.52, 0.53, 0.54, 0.55, 0.56, 0.55, 0.54, 0.53],
+                   # P_f only above alpha_max; mu_f = P_f sin(phi)/gammaDot under the 100 Pa s cap
+                   "SchaefferAlphaMax": [0.632, 0.634, 0.636, 0.638, 0.639, 0.64, 0.637, 0.633]}
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_face_averaged_strain_rate_sees_a_checkerboard_mode(foam_env, tmp_path, model):
+    """strainRate faceAveraged exists for the odd-even velocity mode a collocated gradient
+    misses: cell-centred, the interior cells read S:S = 0 (no shear pressure, no viscosity from
+    the mode); face-averaged, they get the values of gammaDot = sqrt(4/3) a/h."""
+    coeffs = {"GuoBoyce": "phi 28.5;", "SrivastavaSundaresan": "Fr 0.05; r 2; s 5; phi 28.5;",
+              "SchaefferAlphaMax": "phi 28.5;"}[model]
+    alphas = ODD_EVEN_ALPHAS[model]
+    theta = 1e-4
+    got = {}
+    for rate in ("cellCentred", "faceAveraged"):
+        (tmp_path / rate).mkdir()
+        d = tmp_path / f"dict-{rate}"
+        d.write_text(f"frictionalStressModel {model};\nalphaMax {A_MAX};\nalphaMinFriction {A_MINF};\n"
+                     f"{model}Coeffs {{ {coeffs} strainRate {rate}; }}\n")
+        got[rate], _ = run_app(foam_env, tmp_path / rate, model, alphas, np.zeros((3, 3)), theta,
+                               ["-dict", str(d), "-oddEven", f"(0 {ODD_EVEN_A} 0)"])
+    inner = slice(1, len(alphas) - 1)      # the end cells see the mode through their wall face
+    cell = got["cellCentred"]
+    # the cell-centred strain rate reads ~0 in the interior (central differences cancel) ...
+    assert np.all(cell["SS"][inner] < 1e-20) and np.all(cell["SS"][[0, -1]] > 1e3)
+    rest = ref.strain_state(np.zeros((3, 3)), theta, D_P, RHO_P)
+    face_state = ref.strain_state(ref.shear_gradient(math.sqrt(4 / 3) * ODD_EVEN_A / PROBE_H, 0.0),
+                                  theta, D_P, RHO_P)
+    for i, a in list(enumerate(alphas))[inner]:
+        at_rest = ref.frictional_values(model, a, rest, A_MINF, A_MAX)
+        want = ref.frictional_values(model, a, face_state, A_MINF, A_MAX)
+        for key in ("Pc", "Pf", "nuf"):
+            # ... so the cell-centred model answers as if the bed were at rest ...
+            assert cell[key][i] == pytest.approx(at_rest[key], rel=1e-6, abs=1e-20), (key, a)
+            # ... while the face-averaged one sees the mode's shear rate
+            assert got["faceAveraged"][key][i] == pytest.approx(want[key], rel=1e-6), (key, a)
+        if model == "GuoBoyce":
+            assert want["Pc"] > 1.0 and at_rest["Pc"] == 0.0       # P_c grows with gammaDot^2
+        elif model == "SchaefferAlphaMax":
+            assert at_rest["muf"] == ref.MU_MAX > want["muf"] > 0  # finite shear: below the cap
+        else:
+            assert at_rest["nuf"] > want["nuf"] > 0               # zeta includes the mode

@@ -13,12 +13,21 @@ Description
     -noTheta), d and rho, selects a frictional model from a dictionary
     (-dict, or the built-in defaults) and calls it as kineticTheory does.
 
-    Writes one CSV row per cell (-output) with the state and P_c, P_f, P_f',
-    nu_f, mu_f and P_f at alpha +- h (for finite differences), and asserts:
-      - fvc::grad(U) equals G^T in every cell (the state is what was asked);
+    -oddEven '(ax ay az)' adds an odd-even (checkerboard) mode to U.particles:
+    a (-1)^i in cell i, and on every boundary face the mode of its cell.  A
+    cell-centred gradient does not see it in the interior cells (their
+    central difference cancels); the models' strainRate faceAveraged does.
+
+    Writes one CSV row per cell (-output) with the state (from the
+    cell-centred strain rate) and P_c, P_f, P_f', nu_f, mu_f and P_f at
+    alpha +- h (for finite differences), and asserts:
+      - fvc::grad(U) equals G^T in every cell (the state is what was asked;
+        with -oddEven in the interior cells only, the two end cells see the
+        mode through their boundary face);
       - all values finite, P_f >= 0, nu_f >= 0;
       - for vibroBed models: nu through the kineticTheory path (pf/rho, D)
-        equals the model's own pointwise viscosity, and mu_f <= muMax;
+        equals the model's own pointwise viscosity (not with -oddEven: the
+        face-averaged strain rate is then another state), and mu_f <= muMax;
       - P_f' matches the central difference of P_f wherever the stencil
         does not straddle alphaMinFriction, alphaMax - delta or alphaMax.
     Exits 1 with "FAILED" lines when an assertion fails, 0 and "PASSED"
@@ -28,6 +37,8 @@ Usage
     \verbatim
     testFrictionalStressModels -model GuoBoyce -alphas '(0.55 0.6 0.625)' \
         -gradU '(0.1 10 0  0 0.1 0  0 0 0.1)' -Theta 1e-4 -output out.csv
+    testFrictionalStressModels -model GuoBoyce -dict faceAveragedDict \
+        -alphas '(0.55 0.58 0.6 0.6 0.58 0.55)' -oddEven '(0 0.1 0)' -Theta 1e-4
     \endverbatim
 \*---------------------------------------------------------------------------*/
 
@@ -55,6 +66,11 @@ int main(int argc, char *argv[])
     argList::addOption
     (
         "gradU", "(xx xy xz yx yy yz zx zy zz)", "G_ij = du_i/dx_j [1/s]"
+    );
+    argList::addOption
+    (
+        "oddEven", "(ax ay az)",
+        "add the checkerboard mode a (-1)^i to U.particles [m/s]"
     );
     argList::addOption("Theta", "m2/s2", "granular temperature (default 0)");
     argList::addBoolOption("noTheta", "do not register Theta.particles");
@@ -114,6 +130,23 @@ int main(int argc, char *argv[])
     vibroBed::frictionalProbeCase probe(workDir, alphas.size(), d, rho);
     probe.setAlpha(alphas);
     probe.setGradU(G);
+    const bool oddEven = args.found("oddEven");
+    if (oddEven)
+    {
+        const vector amp(args.get<vector>("oddEven"));
+        volVectorField& U = probe.particles().U();
+        vectorField mode(U.size());
+        forAll(mode, celli)
+        {
+            mode[celli] = (celli % 2 ? -1 : 1)*amp;
+        }
+        U.primitiveFieldRef() += mode;
+        forAll(U.boundaryField(), patchi)
+        {
+            fvPatchVectorField& Up = U.boundaryFieldRef()[patchi];
+            Up == Up + vectorField(mode, Up.patch().faceCells());
+        }
+    }
     if (!args.found("noTheta"))
     {
         probe.setTheta(Theta);
@@ -209,9 +242,10 @@ int main(int argc, char *argv[])
                 a, D[celli], ThetaCells[celli], di, rhoi
             );
 
-        // 1. gradient is what was asked
+        // 1. gradient is what was asked (the mode is invisible inside)
+        const bool endCell = celli == 0 || celli == alphas.size() - 1;
         const tensor err = gradU[celli] - G.T();
-        if (mag(err) > 1e-9*max(mag(G), scalar(1)))
+        if ((!oddEven || !endCell) && mag(err) > 1e-9*max(mag(G), scalar(1)))
         {
             fail(celli, "grad(U) differs from G^T");
         }
@@ -233,7 +267,7 @@ int main(int argc, char *argv[])
 
         // 3. viscosity path and cap (vibroBed models)
         const scalar muf = rhoi*a*nuf[celli];
-        if (own)
+        if (own && !oddEven)
         {
             const auto v = own->evaluate(s, aMinf.value(), aMax.value());
             const scalar nuOwn = v.mu/(rhoi*max(a, SMALL));
@@ -241,14 +275,14 @@ int main(int argc, char *argv[])
             {
                 fail(celli, "nu(pf/rho, D) differs from pointwise mu/(rho alpha)");
             }
-            if (muf > muMax*(1 + 1e-12))
-            {
-                fail(celli, "mu_f above muMax");
-            }
             if (mag(v.Pf - pf[celli]) > 1e-12*max(mag(v.Pf), VSMALL))
             {
                 fail(celli, "field P_f differs from pointwise P_f");
             }
+        }
+        if (own && muf > muMax*(1 + 1e-12))
+        {
+            fail(celli, "mu_f above muMax");
         }
 
         // 4. P_f' against a central difference away from branch points
