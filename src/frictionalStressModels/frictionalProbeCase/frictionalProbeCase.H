@@ -287,7 +287,7 @@ public:
     // Static functions
 
         //- Built-in kineticTheoryCoeffs-style dictionary with the default
-        //  defaults for all vibroBed and upstream frictional models
+        //  coefficients of all vibroBed and upstream frictional models
         static dictionary defaultModelDict()
         {
             IStringStream is
