@@ -164,7 +164,7 @@ def paired(alpha_frames: Iterable[Frame], pressure_frames: Iterable[Frame], tole
 @dataclass
 class MechanismResult:
     ratios: list[BandRatio]
-    shown: tuple[Frame, Frame, object, BandRatio] | None  # the frame pair drawn
+    shown: tuple[Frame, Frame, object, BandRatio] | None  # the frame pair drawn (None: no frames)
 
     def summary(self) -> dict:
         values = np.array([r.ratio for r in self.ratios if np.isfinite(r.ratio)])
@@ -183,19 +183,21 @@ class MechanismResult:
 
 
 def measure(pairs: Iterable[tuple[Frame, Frame]], settings: MechanismSettings) -> MechanismResult:
-    """The ratio of every frame pair after spin-up; keeps the pair with the most bands for the figure."""
+    """The ratio of every frame pair after spin-up; keeps the pair with the most bands for the figure
+    (the last pair when no frame has a band: the figure then shows the fields without a ratio)."""
     ratios: list[BandRatio] = []
-    shown = None
+    shown = last = None
     for alpha, pressure in pairs:
         if alpha.time < settings.spin_up:
             continue
         result, found = frame_ratio(alpha, pressure, settings)
         ratios.append(result)
+        last = (alpha, pressure, found, result)
         if np.isfinite(result.ratio) and (shown is None or result.bands > shown[3].bands):
-            shown = (alpha, pressure, found, result)
+            shown = last
     if not ratios:
         raise VibrobedError("missing frames: no pair of solids-fraction and pressure frames after the spin-up")
-    return MechanismResult(ratios, shown)
+    return MechanismResult(ratios, shown if shown is not None else last)
 
 
 # --------------------------------------------------------------------------- #
@@ -231,7 +233,8 @@ def draw(alpha: Frame, pressure: Frame, found, result: BandRatio, path: Path, pr
     figure.colorbar(shown_alpha, ax=axes[0], label=f"solids fraction (scale {ALPHA_RANGE[0]:g}-{ALPHA_RANGE[1]:g})")
     figure.colorbar(shown_p, ax=axes[1], label=f"{pressure_label} [{unit}], scale {p_min:.3g}-{p_max:.3g}")
     axes[0].set_title(f"t = {alpha.time:.3f} s, {found.x.size} bubbles", fontsize=8)
-    axes[1].set_title(f"band / same-height value = {result.ratio:.2f}", fontsize=8)
+    axes[1].set_title(f"band / same-height value = {result.ratio:.2f}" if np.isfinite(result.ratio)
+                      else "no bubble with a complete band below it", fontsize=8)
     figure.tight_layout()
     _save(figure, path)
     return {"solids_fraction": list(ALPHA_RANGE), "pressure": [p_min, p_max],

@@ -127,6 +127,9 @@ def test_frame_without_bubbles_has_an_undefined_ratio_and_runs_average():
     frames.append((Frame(np.full(GRID.shape, 0.6, dtype=np.float32), 0.3, GRID), Frame(_hydrostatic(), 0.3, GRID)))
     summary = measure(frames, SETTINGS).summary()
     assert summary["frames"] == 4 and summary["frames_with_bands"] == 3
+    # without any band the last frame is still kept for the figure
+    bare = measure(frames[-1:], SETTINGS)
+    assert bare.shown is not None and bare.shown[0].time == 0.3 and math.isnan(bare.shown[3].ratio)
     assert summary["ratio"]["mean"] == pytest.approx(1.4)
     assert summary["ratio"]["sd"] == pytest.approx(0.2)
 
