@@ -192,8 +192,17 @@ def slurm_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[SlurmClu
             time.sleep(0.5)
         yield cluster
     finally:
-        subprocess.run(["scancel", "--full", "-u", "root"], env={**os.environ, **env},
+        # cancel what a failed test left and let slurmstepd end its jobs before slurmd goes
+        client_env = {**os.environ, **env}
+        subprocess.run(["scancel", "--full", "-u", "root"], env=client_env,
                        capture_output=True, timeout=30, check=False)
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 30:
+            left = subprocess.run(["squeue", "-h", "-o", "%i"], env=client_env, text=True,
+                                  capture_output=True, timeout=30, check=False)
+            if left.returncode != 0 or not left.stdout.strip():
+                break
+            time.sleep(0.5)
         for pidfile in pidfiles:
             _kill(pidfile)
         shutil.rmtree(root, ignore_errors=True)
