@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vibrobed.readers import read_bed_monitor
 from vibrobed.stability import scenes
 
 pytestmark = [pytest.mark.foam, pytest.mark.mpi]
@@ -60,7 +61,7 @@ def test_gamma_above_one_lifts_the_bed(stability_results, tmp_path, model):
     """Gamma = 1.51: in the free-flight phase the gas under the bed is sucked in, dp < 0."""
     r = _run(stability_results, tmp_path, "liftoff", model)
     assert r.status == scenes.SURVIVED, r.reason
-    bm = scenes.read_bed_monitor(Path(r.case))
+    bm = read_bed_monitor(Path(r.case))
     dp = bm["dp"]
     assert dp.max() > 200.0                            # the bed's weight is carried by the gas
     assert dp.min() < -0.1 * dp.max()                  # lift-off: suction under the bed
@@ -110,7 +111,7 @@ def test_two_ranks_give_the_serial_answer(tmp_path):
         r = scenes.run_scene("liftoff", "GuoBoyce", tmp_path / f"np{n}", ranks=n,
                              end_periods=0.3)
         assert r.ranks == n and r.status == scenes.SURVIVED, r.reason
-        runs[n] = scenes.read_bed_monitor(Path(r.case))
+        runs[n] = read_bed_monitor(Path(r.case))
     assert (Path(r.case) / "processor1").is_dir()
     serial, parallel = runs[1], runs[2]
     assert serial["Time"].shape == parallel["Time"].shape and serial["Time"].shape[0] > 50
