@@ -21,7 +21,7 @@ from typing import Any
 
 import jinja2
 
-from . import shaker
+from . import perturbation, shaker
 from .params import Params
 from .schema import FRICTION_MODELS, SCHEMA, VIBROBED_FRICTION_MODELS
 
@@ -62,7 +62,7 @@ def case_files(params: Params) -> dict[str, str]:
     coeffs = dict(FRICTION_MODELS[v["friction"]["model"]])
     coeffs.update(v["friction"]["coefficients"])
     context = {"p": v, "r": r, "two_d": v["bed"]["geometry"] == "2D", "libs": libs,
-               "friction_coeffs": coeffs}
+               "friction_coeffs": coeffs, **perturbation.context(v, r)}
     template_dir = DEM_TEMPLATE_DIR if v["case"]["solver"] == "cfd-dem" else TEMPLATE_DIR
     env = _environment(template_dir)
     names = [p.relative_to(template_dir).as_posix() for p in sorted(template_dir.rglob("*"))

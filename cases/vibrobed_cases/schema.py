@@ -222,6 +222,24 @@ SCHEMA: dict[str, Section] = {
                                "(post/stress/stress_*.vtp) and contact-force dumps "
                                "(post/contacts/contacts_*.vtk) at the frame interval"),
     }),
+    "numerics": Section(optional=True, absent="left out, the solver's upstream formulation and "
+                        "time-step limits", doc="two-fluid discretisation choices "
+                        "(vibratedTwoPhaseEulerFoam)", keys={
+        "face_momentum": Key((bool,), False, "PIMPLE faceMomentum: momentum on faces (removes the "
+                             "one-cell odd-even stripes of the cell-centred formulation)"),
+        "ur_courant_min_alpha": Key(NUM, 0.0, "relative-velocity Courant limit only where both "
+                                    "phases exceed this fraction (controlDict "
+                                    "UrCourantMinAlpha; 0 = every face, as upstream)", "-",
+                                    min=0, lt=0.5),
+    }),
+    "perturbation": Section(optional=True, absent="left out, a uniform initial bed and inlet",
+                            doc="seeded symmetry breaking: a real bed is never uniform", keys={
+        "alpha_amplitude": Key(NUM, 0.0, "initial solids fraction of each bed cell: alpha_init + "
+                               "uniform noise of this amplitude", "-", min=0, max=0.1),
+        "inlet_amplitude": Key(NUM, 0.0, "inlet gas velocity of each face: U (1 + uniform noise "
+                               "of this relative amplitude), mean kept", "-", min=0, max=0.5),
+        "seed": Key((int,), 1, "random seed (the same seed gives the same case)", "-", min=0),
+    }),
     "slurm": Section(optional=True, absent="left out, a SLURM job takes these defaults; the "
                      "local runner ignores it", free=("extra",),
                      doc="batch-job settings of `--scheduler slurm` (job.slurm, sweep job "
