@@ -5,8 +5,10 @@ License: GPL-3.0-or-later
 
 import json
 import math
+import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,6 +20,8 @@ from vibrobed.demfields import (binned_mean, binned_sum, contact_force_over_weig
 from vibrobed.errors import VibrobedError
 from vibrobed.frames import PixelGrid
 from vibrobed.readers import TimedFile, bin_particles
+from vibrobed_cases import load
+from vibrobed_cases.generator import case_files
 
 SPACING = 1e-3  # simple-cubic lattice
 RADIUS = 0.45e-3
@@ -157,7 +161,7 @@ def test_contact_force_from_the_stress_trace():
     assert ratio[1] == pytest.approx(0.6 / RADIUS / weight)
 
 
-SETTLE = """# vibroBed test: a simple-cubic lattice of 1 mm spheres settles on a floor, frictionless
+BED = """# vibroBed test: a simple-cubic lattice of 1 mm spheres settles on a floor, frictionless
 atom_style granular
 atom_modify map array
 boundary f f f
@@ -187,7 +191,8 @@ create_atoms 1 region bed units box
 set group all diameter 0.001 density 2500
 fix gravi all gravity 9.81 vector 0 -1 0
 fix integr all nve/sphere
-compute stress all stress/atom
+"""
+SETTLE = BED + """compute stress all stress/atom
 run 60000
 dump d1 all custom/vtk 1 post/dump*.vtk id x y z radius fx fy fz c_stress[1] c_stress[2] c_stress[3]
 run 0
@@ -224,3 +229,59 @@ def test_settled_liggghts_packing_balances_gravity(tmp_path):
     pressure = particle_pressure(np.asarray(particles.points), stress, grid, 0.003)
     assert (pressure[:5] > 0).all()
     assert pressure.sum() * grid.pixel_area * 0.003 == pytest.approx(-stress.sum() / 3.0, rel=1e-9)
+
+
+# --------------------------------------------------------------------------- #
+# The LIGGGHTS lines of a CFD-DEM case generated with [output] solids_pressure
+# --------------------------------------------------------------------------- #
+
+TUTORIAL = Path(__file__).resolve().parents[2] / "tutorials" / "vibratedCfdDemFoam" / "vibratedBed2D" / "params.toml"
+
+
+def _output_lines() -> tuple[str, int]:
+    """The generated per-particle output block of the tutorial's in.liggghts and its dump interval."""
+    text = case_files(load(TUTORIAL, ["output.solids_pressure=true"]))["in.liggghts"]
+    block = text[text.index("# per-particle stress"):]
+    every = int(re.search(r"custom/vtk (\d+) ", block).group(1))
+    without = case_files(load(TUTORIAL, ["output.solids_pressure=false"]))["in.liggghts"]
+    assert "stress/atom" not in without and "dump" not in without
+    return block, every
+
+
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs the liggghts executable")
+def test_generated_output_lines_run_and_the_virial_balances_gravity(tmp_path):
+    block, every = _output_lines()
+    assert every == 2500  # the tutorial's frame interval T/8 = 0.025 s in 1e-5 s DEM steps
+    steps = 24 * every  # 0.6 s: the lattice settles
+    (tmp_path / "in.bed").write_text(BED + block + f"\nrun {steps}\n")
+    subprocess.run(["nice", "liggghts", "-in", "in.bed", "-log", "log.liggghts"], cwd=tmp_path, check=True,
+                   stdout=subprocess.DEVNULL, timeout=600)
+    stress_dumps = sorted((tmp_path / "post" / "stress").glob("stress_*.vtp"), key=lambda p: p.stat().st_mtime)
+    contact_dumps = list((tmp_path / "post" / "contacts").glob("contacts_*.vtk"))
+    assert len(stress_dumps) == len(contact_dumps) == steps // every + 1
+    final = pv.read(tmp_path / "post" / "stress" / f"stress_{steps}.vtp")
+    stress = read_per_atom(final, "c_vbStress", 3, "final")  # written as c_vbStress[1-3] and [4-6]
+    assert read_per_atom(final, "c_vbStress[4-6]", 3, "final").shape == stress.shape
+    radii = read_per_atom(final, "radius", 1, "final").ravel()
+    y = np.asarray(final.points)[:, 1]
+    mass = 2500.0 * 4.0 / 3.0 * math.pi * radii**3
+    # at rest the vertical pair virial carries the bed: -sum s_yy = M g (y_cm - y_bottom)
+    assert -stress[:, 1].sum() == pytest.approx(mass.sum() * 9.81 * (np.average(y, weights=mass) - y.min()),
+                                                 rel=5e-3)
+    # one line per particle pair in contact: as many as the per-particle contact counts say
+    contacts = pv.read(tmp_path / "post" / "contacts" / f"contacts_{steps}.vtk")
+    counts = read_per_atom(final, "c_vbContacts", 1, "final").ravel()
+    assert contacts.n_cells == int(round(counts.sum() / 2)) > 0
+    force = np.asarray(contacts.cell_data["force"], dtype=float)
+    # 18 columns (6 x 3) of n spheres, no side contacts (lattice 1.05 mm): the contact below the k-th
+    # sphere from the top carries k weights, k = 1 .. n-1 (the floor contact is not a pair)
+    n = y.size // 18
+    assert y.size == 18 * n
+    assert np.abs(force[:, 1]).sum() == pytest.approx(9.81 * mass[0] * 18 * n * (n - 1) / 2, rel=1e-2)
+    assert np.abs(force[:, 1]).max() == pytest.approx(9.81 * mass[0] * (n - 1), rel=1e-2)
+    # vibrobed mechanism reads the stress folder (bounding-box files beside the dumps are skipped)
+    out = tmp_path / "out"
+    assert main(["mechanism", str(tmp_path / "post" / "stress"), "--kind", "liggghts", "--pressure-field",
+                 "c_vbStress", "--window", "0", "0.006", "0", "0.02", "--pixel-size", "1e-3",
+                 "--slab-thickness", "0.003", "--dem-timestep", "1e-5", "-o", str(out)]) == 0
+    assert json.loads((out / "mechanism.json").read_text())["frames"] == steps // every + 1
