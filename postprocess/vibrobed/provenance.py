@@ -43,11 +43,25 @@ def uncommitted_code(repo: Path | None = None) -> list[str]:
     return [line[3:] for line in proc.stdout.splitlines() if line.strip()]
 
 
-def provenance_line(repo: Path | None = None) -> str:
-    """The marker line a generated report carries (HEAD, and a note of uncommitted code)."""
+def oldest_commit(commits: list[str], repo: Path | None = None) -> str:
+    """The commit of ``commits`` that all the others descend from (a report assembled from runs
+    made at several commits is only as current as its oldest run).  "unknown" when a run did
+    not record its commit (the report then has no valid marker and tests/reports says so)."""
+    if not commits or any(not c or c == "unknown" for c in commits):
+        return "unknown"
+    unique = sorted(set(commits))
+    for c in unique:
+        if all(_git("merge-base", "--is-ancestor", c, d, repo=repo).returncode == 0 for d in unique):
+            return c
+    return unique[0]
+
+
+def provenance_line(repo: Path | None = None, commit: str | None = None) -> str:
+    """The marker line a generated report carries: ``commit`` (the runs' oldest commit; default
+    HEAD) and a note of uncommitted code in the tree now."""
     dirty = uncommitted_code(repo)
     note = f" uncommitted={len(dirty)}" if dirty else ""
-    return f"<!-- vibrobed-report commit={head_commit(repo)}{note} -->"
+    return f"<!-- vibrobed-report commit={commit or head_commit(repo)}{note} -->"
 
 
 def out_of_date_banner(commit: str, figures: str, reason: str) -> str:

@@ -87,3 +87,25 @@ def test_unknown_commit_is_refused(tmp_path):
     report.write_text("<!-- vibrobed-report commit=deadbeefdeadbeef -->\n")
     with pytest.raises(ValueError, match="not in this checkout"):
         provenance.report_state(report, repo)
+
+
+def test_a_report_of_runs_from_several_commits_names_the_oldest(tmp_path):
+    repo = tmp_path / "repo"
+    (repo / "src").mkdir(parents=True)
+    _git(repo, "init", "-q")
+    commits = []
+    for k in range(3):
+        (repo / "src" / "model.C").write_text(f"{k}\n")
+        _git(repo, "add", ".")
+        _git(repo, "commit", "-qm", f"c{k}")
+        commits.append(_git(repo, "rev-parse", "HEAD"))
+    assert provenance.oldest_commit([commits[2], commits[0], commits[1]], repo) == commits[0]
+    # a run without a recorded commit: no valid marker, the report cannot claim to be current
+    assert provenance.oldest_commit([commits[2], ""], repo) == "unknown"
+    report = repo / "r.md"
+    report.write_text("# R\n" + provenance.provenance_line(repo, commit="unknown") + "\n")
+    assert provenance.report_state(report, repo).commit is None
+    # runs at c0 and c2, code changed in c1 and c2: the table is not current
+    report.write_text("# R\n" + provenance.provenance_line(
+        repo, commit=provenance.oldest_commit(commits[::2], repo)) + "\n")
+    assert provenance.report_state(report, repo).changed == ["src/model.C"]

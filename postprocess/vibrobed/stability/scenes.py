@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import VibrobedError
 from ..foamenv import repo_root, sourced_environment
+from ..provenance import head_commit
 from ..readers import read_bed_monitor, read_internal_field
 from .cfddem_case import CfdDemCase
 
@@ -123,6 +124,7 @@ class Result:
     mass_error: float
     ranks: int
     case: str = ""
+    commit: str = ""               # checkout HEAD when the cell ran (vibrobed.provenance)
 
     def row(self) -> dict:
         return asdict(self)
@@ -418,12 +420,17 @@ def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = DEF
 
 def run_scene(name: str, model: str, workdir: Path, size: str = "reduced",
               ranks: int | None = None, end_periods: float | None = None) -> Result:
+    """Run and classify one cell; the result records the commit it ran from."""
     scene = ALL_SCENES[name]
     if ranks is None:
         ranks = DEFAULT_RANKS
+    commit = head_commit(REPO)
     if scene.dem:
-        return run_dem(scene, workdir, size, ranks)
-    return run_tfm(scene, model, workdir, size, ranks, end_periods)
+        result = run_dem(scene, workdir, size, ranks)
+    else:
+        result = run_tfm(scene, model, workdir, size, ranks, end_periods)
+    result.commit = commit
+    return result
 
 
 def cells() -> list[tuple[str, str]]:

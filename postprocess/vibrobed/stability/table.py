@@ -8,7 +8,7 @@ import json
 import math
 from pathlib import Path
 
-from ..provenance import provenance_line
+from ..provenance import oldest_commit, provenance_line
 from .scenes import (ALPHA_EXCESS, ALPHA_UNDERSHOOT, DEM_SCENES, DT_FLOOR, FAILED, MASS_RTOL,
                      STOPPED, SURVIVED, TFM_SCENES, Result)
 
@@ -40,7 +40,7 @@ def write_table(results: list[Result], md: Path, command: str, size: str,
         "<!-- vibroBed docs, written by vibrobed.stability (bin/vibrobed-stability or "
         "tests/stability; do not edit by hand). License: GPL-3.0-or-later -->",
         "",
-        provenance_line(),
+        provenance_line(commit=oldest_commit([r.commit for r in results]) if results else None),
         "",
         f"Regenerate: `{command}`  (size: {size}; JSON: `{md.with_suffix('.json').name}`)",
         "",

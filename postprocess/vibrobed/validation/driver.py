@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 
 from ..foamenv import repo_root
+from ..provenance import head_commit
 from . import report
 
 REPO = repo_root()
@@ -232,7 +233,7 @@ def execute(run: Run, runs_dir: Path, scenes_file: Path, nice: int) -> dict:
     ok = proc.returncode == 0 and not fatal and (case / "analysis" / "summary.json").is_file()
     rec = {"key": run.key(), "ok": ok, "returncode": proc.returncode, "fatal": fatal,
            "allrun_wall_s": round(wall, 1), "finished": time.strftime("%Y-%m-%dT%H:%M:%S"),
-           "solver_build": build}
+           "solver_build": build, "commit": head_commit(REPO)}
     if ok:
         (case / DONE).write_text(json.dumps(rec, indent=1))
     return rec
@@ -253,6 +254,7 @@ def collect(run: Run, runs_dir: Path) -> dict:
         rec["allrun_wall_s"] = mk.get("allrun_wall_s")
         rec["finished"] = mk.get("finished")
         rec["solver_build"] = mk.get("solver_build")
+        rec["commit"] = mk.get("commit")
     meta = case / "vibrobed-case.json"
     if meta.is_file():
         res = json.loads(meta.read_text()).get("resolved", {})
