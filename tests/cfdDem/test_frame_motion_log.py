@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vibrobed.readers import read_frame_motion
 from vibrobed.stability.cfddem_case import CfdDemCase
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "solvers"))
@@ -79,17 +80,19 @@ def test_both_solvers_write_the_same_frame_motion_log(cfddem_run, tmp_path, foam
     # the same file, to the last printed digit
     assert rows_dem == rows_tfm
 
-    data = np.array([r.split() for r in rows_dem], dtype=float)
-    assert data.shape == (STEPS, 13)
-    t = data[:, 0]
+    # the numbers, read by column name (vibrobed.readers)
+    fm = read_frame_motion(cfd_dem)
+    assert len(fm["t"]) == STEPS
+    t = fm["t"]
     # new time level of every step: t = (n + 1) dt
     assert np.allclose(t, DT * np.arange(1, STEPS + 1), rtol=1e-12, atol=0)
     exp = _expected(t)
     scale = {"x": A, "v": A * 2 * math.pi * F, "a": A * (2 * math.pi * F) ** 2}
-    for k, col in (("x", 2), ("v", 5), ("a", 8)):
-        assert np.allclose(data[:, col], exp[k], rtol=0, atol=1e-9 * scale[k]), k
+    for k in ("x", "v", "a"):
+        assert np.allclose(fm[f"{k}_y"], exp[k], rtol=0, atol=1e-9 * scale[k]), k
+    moving = np.column_stack([fm[f"{k}_{c}"] for k in "xva" for c in "xyz"])
     # at rest before t0, moving after it (the sample covers both)
-    assert np.all(data[t < T0, 1:10] == 0) and np.abs(data[t > T0, 8]).max() > 0.5 * scale["a"]
+    assert np.all(moving[t < T0] == 0) and np.abs(fm["a_y"][t > T0]).max() > 0.5 * scale["a"]
     # only y moves; g_eff = g - a
-    assert np.all(data[:, [1, 3, 4, 6, 7, 9, 10, 12]] == 0)
-    assert np.allclose(data[:, 11], -G - data[:, 8], rtol=0, atol=1e-9 * scale["a"])
+    assert all(np.all(fm[f"{k}_{c}"] == 0) for k in ("x", "v", "a", "gEff") for c in "xz")
+    assert np.allclose(fm["gEff_y"], -G - fm["a_y"], rtol=0, atol=1e-9 * scale["a"])
