@@ -56,6 +56,7 @@ class MechanismSettings:
     detection: DetectionSettings = field(default_factory=DetectionSettings)
     depth_diameters: float = 1.0  # band depth below each bubble, in bubble diameters
     spin_up: float = 0.0  # frames before this time are not counted
+    figure_time: float | None = None  # draw the frame nearest this time (default: the one with the most bands)
 
 
 @dataclass(frozen=True)
@@ -184,7 +185,8 @@ class MechanismResult:
 
 def measure(pairs: Iterable[tuple[Frame, Frame]], settings: MechanismSettings) -> MechanismResult:
     """The ratio of every frame pair after spin-up; keeps the pair with the most bands for the figure
-    (the last pair when no frame has a band: the figure then shows the fields without a ratio)."""
+    (the last pair when no frame has a band: the figure then shows the fields without a ratio), or
+    the pair nearest ``settings.figure_time`` when that is set."""
     ratios: list[BandRatio] = []
     shown = last = None
     for alpha, pressure in pairs:
@@ -193,7 +195,10 @@ def measure(pairs: Iterable[tuple[Frame, Frame]], settings: MechanismSettings) -
         result, found = frame_ratio(alpha, pressure, settings)
         ratios.append(result)
         last = (alpha, pressure, found, result)
-        if np.isfinite(result.ratio) and (shown is None or result.bands > shown[3].bands):
+        if settings.figure_time is not None:
+            if shown is None or abs(alpha.time - settings.figure_time) < abs(shown[0].time - settings.figure_time):
+                shown = last
+        elif np.isfinite(result.ratio) and (shown is None or result.bands > shown[3].bands):
             shown = last
     if not ratios:
         raise VibrobedError("missing frames: no pair of solids-fraction and pressure frames after the spin-up")
@@ -412,6 +417,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--min-diameter-pixels", type=float, default=3.0, help="smallest bubble (default 3 pixels)")
     p.add_argument("--depth", type=float, default=1.0, help="band depth in bubble diameters (default 1)")
     p.add_argument("--unit", default="Pa", help="unit of the measured field in the figure (default Pa)")
+    p.add_argument("--figure-time", type=float, metavar="T",
+                   help="draw mechanism.png at the frame nearest T [s] (default: the frame with the most bands)")
     p.add_argument("--output", "-o", type=Path, required=True, help="output folder")
     p.add_argument("--overwrite", action="store_true", help="allow writing into a folder that holds results")
     p.set_defaults(handler=cmd_mechanism)
@@ -480,7 +487,7 @@ def cmd_mechanism(args: argparse.Namespace) -> int:
     settings = MechanismSettings(
         detection=DetectionSettings(gas_threshold=check_threshold(args.threshold),
                                     min_diameter_pixels=args.min_diameter_pixels),
-        depth_diameters=args.depth, spin_up=args.spin_up)
+        depth_diameters=args.depth, spin_up=args.spin_up, figure_time=args.figure_time)
     if not args.depth > 0:
         raise VibrobedError(f"--depth must be positive, got {args.depth}")
     if args.zoom is not None and (args.kind == "openfoam" or args.window is None or args.pixel_size is None):

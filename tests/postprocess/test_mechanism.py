@@ -130,6 +130,10 @@ def test_frame_without_bubbles_has_an_undefined_ratio_and_runs_average():
     # without any band the last frame is still kept for the figure
     bare = measure(frames[-1:], SETTINGS)
     assert bare.shown is not None and bare.shown[0].time == 0.3 and math.isnan(bare.shown[3].ratio)
+    # a chosen figure time draws the nearest frame, with or without bands
+    for wanted, drawn in ((0.12, 0.1), (0.29, 0.3)):
+        chosen = measure(frames, MechanismSettings(SETTINGS.detection, figure_time=wanted)).shown
+        assert chosen[0].time == pytest.approx(drawn)
     assert summary["ratio"]["mean"] == pytest.approx(1.4)
     assert summary["ratio"]["sd"] == pytest.approx(0.2)
 
