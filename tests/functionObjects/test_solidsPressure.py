@@ -116,3 +116,19 @@ def test_frictional_pressure_at_a_known_shear(tmp_path, run_foam, model):
     assert np.allclose(p_fric[interior], expected[interior], rtol=2e-7, atol=0)
     assert np.allclose(p_kin, _kinetic(alpha, np.full(n, theta), v), rtol=2e-7, atol=0)
     assert math.isclose(float(state.gammaDot), gamma_dot, rel_tol=1e-12)
+
+
+def test_a_phase_without_kinetic_theory_stops_with_the_entry_named(tmp_path, run_foam):
+    """phase names a phase the solver does not have: the first write stops, naming the entry and the
+    turbulence dictionary it looked for."""
+    case = tmp_path / "c"
+    _generated(case, "time.end_periods=0.1")
+    run_foam("foamDictionary system/controlDict -entry functions.solidsPressure.phase -set grains > /dev/null",
+             cwd=case)
+    shutil.copytree(case / "0.orig", case / "0")
+    run_foam("blockMesh > log.blockMesh 2>&1", cwd=case)
+    proc = run_foam("vibratedTwoPhaseEulerFoam -postProcess -time 0", cwd=case, log="log.postProcess", check=False)
+    assert proc.returncode != 0
+    text = (case / "log.postProcess").read_text()
+    assert "FOAM FATAL" in text
+    assert "entry phase grains" in text and "turbulenceProperties.grains" in text
