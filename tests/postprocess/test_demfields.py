@@ -240,11 +240,15 @@ TUTORIAL = Path(__file__).resolve().parents[2] / "tutorials" / "vibratedCfdDemFo
 
 def _output_lines() -> tuple[str, int]:
     """The generated per-particle output block of the tutorial's in.liggghts and its dump interval."""
-    text = case_files(load(TUTORIAL, ["output.solids_pressure=true"]))["in.liggghts"]
+    files = case_files(load(TUTORIAL, ["output.solids_pressure=true"]))
+    text = files["in.liggghts"]
     block = text[text.index("# per-particle stress"):]
+    # a restarted run writes the same dumps (its step numbers continue from the restart file)
+    assert files["in.liggghts.restart"].endswith(block)
     every = int(re.search(r"custom/vtk (\d+) ", block).group(1))
     without = case_files(load(TUTORIAL, ["output.solids_pressure=false"]))["in.liggghts"]
     assert "stress/atom" not in without and "dump" not in without
+    assert "dump" not in case_files(load(TUTORIAL, ["output.solids_pressure=false"]))["in.liggghts.restart"]
     return block, every
 
 
