@@ -60,7 +60,7 @@ int main(int argc, char *argv[])
     #include "createFieldRefs.H"
     #include "createTimeControls.H"
     #include "createFrameMotion.H"
-    #include "CourantNos.H"
+    #include "vibratedCourantNos.H"
     #include "setVibratedInitialDeltaT.H"
 
     const bool faceMomentum
@@ -77,19 +77,19 @@ int main(int argc, char *argv[])
     );
 
     #include "pUf/createDDtU.H"
-    #include "createRestartableDDtU.H"      // vibroBed issue 9: DDtU kept over restarts
+    #include "createRestartableDDtU.H"      // vibroBed: DDtU kept over restarts
 
     // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
-    #include "createStabilityChecks.H"      // vibroBed issue 9
-    #include "restoreRestartState.H"        // vibroBed issue 9: nothing lost on restart
+    #include "createStabilityChecks.H"      // vibroBed: bounds reported
+    #include "restoreRestartState.H"        // vibroBed: nothing lost on restart
 
     Info<< "\nStarting time loop\n" << endl;
 
     while (runTime.run())
     {
         #include "readTimeControls.H"
-        #include "CourantNos.H"
+        #include "vibratedCourantNos.H"
         #include "setVibratedDeltaT.H"
 
         ++runTime;
@@ -100,7 +100,7 @@ int main(int argc, char *argv[])
         while (pimple.loop())
         {
             fluid.solve();
-            #include "checkAlphaBounds.H"       // vibroBed issue 9: stop naming the cause
+            #include "checkAlphaBounds.H"       // vibroBed: stop naming the cause
             fluid.correct();
 
             #include "contErrs.H"
