@@ -74,6 +74,9 @@ BAD = {
     "minStepsPerPeriod_negative": ("system/controlDict", r"^minStepsPerPeriod\s+[^;]+;",
                                    "minStepsPerPeriod -10;",
                                    ["minStepsPerPeriod must be >= 0, got -10"]),
+    "UrCourantMinAlpha_too_large": ("system/controlDict", r"^(minStepsPerPeriod\s+[^;]+;)",
+                                    r"\1\nUrCourantMinAlpha 0.7;",
+                                    ["Entry UrCourantMinAlpha = 0.7", "must lie in [0, 0.5)"]),
 }
 
 
