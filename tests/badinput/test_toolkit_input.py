@@ -45,7 +45,7 @@ def _case_cli(tmp_path: Path, *sets: str) -> subprocess.CompletedProcess:
 ])
 def test_generator_names_the_bad_key(tmp_path, setting, words):
     proc = _case_cli(tmp_path, setting)
-    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert proc.returncode == 1, proc.stdout + proc.stderr      # bad data: exit 1
     err = proc.stderr + proc.stdout
     assert "Traceback" not in err
     for w in words:
@@ -56,7 +56,7 @@ def test_generator_names_the_bad_key(tmp_path, setting, words):
 def test_generator_names_a_non_number_friction_coefficient(tmp_path):
     proc = _case_cli(tmp_path, 'friction.coefficients={phi = "steep"}')
     err = proc.stderr + proc.stdout
-    assert proc.returncode == 2 and "Traceback" not in err
+    assert proc.returncode == 1 and "Traceback" not in err
     assert "friction.coefficients.phi" in err
 
 

@@ -68,14 +68,14 @@ def test_all_problems_reported_at_once():
 def test_cli_rejects_without_traceback(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text("[vibration]\namplitude = -0.0045\n[flow]\nU_Umf = 0\nfoo = 1\n")
-    assert main(["check", str(bad)]) == 2
+    assert main(["check", str(bad)]) == 1                   # bad data: exit 1
     err = capsys.readouterr().err
     assert "vibration.amplitude" in err and "flow.U_Umf" in err and "flow.foo" in err
     assert "Traceback" not in err
     # the console script too, as a separate process
     proc = subprocess.run([sys.executable, "-m", "vibrobed_cases.cli", "new", str(bad),
                            "-o", str(tmp_path / "c")], capture_output=True, text=True)
-    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
     assert "vibration.amplitude" in proc.stderr
     assert not (tmp_path / "c").exists()
 
@@ -83,7 +83,7 @@ def test_cli_rejects_without_traceback(tmp_path, capsys):
 def test_broken_toml_is_reported(tmp_path, capsys):
     bad = tmp_path / "broken.toml"
     bad.write_text("[vibration\nfrequency = 5\n")
-    assert main(["check", str(bad)]) == 2
+    assert main(["check", str(bad)]) == 1
     assert "not valid TOML" in capsys.readouterr().err
 
 

@@ -157,3 +157,18 @@ def test_status_and_slurm_dry_run(tmp_path, sweep_file, capsys):
     assert (tmp_path / "cases" / "frequency-6_U_Umf-1.2" / "job.slurm").exists()
     assert not (tmp_path / "cases" / "frequency-4_U_Umf-1.2" / "job.slurm").exists()
     assert not (tmp_path / "cases" / "slurm" / "sweep.json").exists()
+
+
+def test_ctrl_c_exits_130_and_keeps_finished_cases(tmp_path, sweep_file, capsys):
+    # the second case's command sends SIGINT to vibrobed-case (its parent), as Ctrl-C would
+    hit = "frequency-4_U_Umf-1.4"
+    command = f"{sys.executable} ../../fake.py"
+    sweep_file.write_text(sweep_file.read_text().replace(
+        command, f'if [ \\"${{PWD##*/}}\\" = {hit} ]; then kill -INT $PPID; sleep 1; fi; {command}'))
+    assert main(["sweep", str(sweep_file)]) == 130
+    err = capsys.readouterr().err
+    assert "vibrobed-case: interrupted (finished cases are kept; run again to resume)" in err
+    assert "Traceback" not in err
+    assert runs(tmp_path) == ["frequency-4_U_Umf-1.2"]
+    assert (tmp_path / "cases" / "frequency-4_U_Umf-1.2" / MARKER).exists()
+    assert not (tmp_path / "cases" / hit / MARKER).exists()
