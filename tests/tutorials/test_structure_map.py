@@ -24,13 +24,14 @@ TUTORIAL = REPO / "tutorials" / "vibratedTwoPhaseEulerFoam" / "structureMap"
 REFERENCE = REPO / "tutorials" / "vibratedTwoPhaseEulerFoam" / "vibratedBed2D"
 WIDTH_SWEEP = REPO / "cases" / "examples" / "sweep-width.toml"
 
-# the reduced map of the test: the four corners of the map, 3 periods (20 frame pairs 2T apart
-# without spin-up), 8 mm cells (25 x 44)
+# the reduced map of the test: the four corners of the map, 3 periods without spin-up, 8 mm cells
+# (25 x 44), at least 100 steps and 10 frames per period (10 frame pairs 2T apart, 20 T apart)
 PERIODS = 3
+FRAMES = 10
 FREQUENCIES = (4.0, 6.0)
 AMPLITUDES = (3e-3, 6e-3)
 REDUCED = {"VIBROBED_END_PERIODS": str(PERIODS),
-           "VIBROBED_MAP_SET": "mesh.cell_size=8 mm",
+           "VIBROBED_MAP_SET": f"mesh.cell_size=8 mm;time.min_steps_per_period=100;time.frames_per_period={FRAMES}",
            "VIBROBED_MAP_VARY": "vibration.frequency=[4.0, 6.0];vibration.amplitude=[3e-3, 6e-3]"}
 
 
@@ -101,7 +102,7 @@ def test_reduced_structure_map(foam_case, run_foam):
     case = foam_case(TUTORIAL)
     run_foam("./Allrun", cwd=case, log="log.Allrun", timeout=1800, env=REDUCED)
 
-    # the sweep: four 2-rank cases of 3 periods at 8 mm cells, all finished
+    # the sweep: four 2-rank cases of 3 periods at 8 mm cells and 10 frames per period, all finished
     with open(case / "cases.csv", newline="") as handle:
         table = list(csv.DictReader(handle))
     assert [row["status"] for row in table] == ["done"] * 4
@@ -110,9 +111,13 @@ def test_reduced_structure_map(foam_case, run_foam):
     for row in table:
         folder = case / "cases" / row["case"]
         f = float(row["vibration.frequency"])
-        assert solver_end_time(folder) == pytest.approx(PERIODS / f, abs=1e-6)  # 1/6 Hz: written to 7 digits
+        assert solver_end_time(folder) == pytest.approx(PERIODS / f, abs=1e-5)  # 6 digits; a step is 1.7 ms
         assert (folder / "processor1").is_dir()
-        summaries[row["case"]] = json.loads((folder / "analysis" / "summary.json").read_text())
+        summary = json.loads((folder / "analysis" / "summary.json").read_text())
+        r = summary["correlation"]["r"]
+        assert summary["frames"] == PERIODS * FRAMES
+        assert (r["2T"]["count"], r["1T"]["count"]) == ((PERIODS - 2) * FRAMES, (PERIODS - 1) * FRAMES)
+        summaries[row["case"]] = summary
 
     # the map: one point per case, its r(2T), r(T) those of the case's analysis, the model lines
     figure = case / "analysis" / "map.png"
@@ -124,7 +129,7 @@ def test_reduced_structure_map(foam_case, run_foam):
     for p in points:
         r = summaries[p["case"]]["correlation"]["r"]
         assert p["r_2T"] == pytest.approx(r["2T"]["mean"]) and p["r_1T"] == pytest.approx(r["1T"]["mean"])
-        assert r["2T"]["count"] > 0 and -1.0 <= p["r_2T"] <= 1.0
+        assert -1.0 <= p["r_2T"] <= 1.0
         assert p["h0"] == 0.1 and p["width"] == 0.2
     assert content["best"]["r_2T"] == max(p["r_2T"] for p in points)
     (line,) = content["model_lines"]
@@ -153,15 +158,16 @@ def test_reduced_structure_map(foam_case, run_foam):
 @pytest.mark.mpi
 @pytest.mark.slow
 def test_width_sweep_scaleup_figure(tmp_path, run_foam):
-    """x1 and x2 of the width sweep, reduced (10 mm cells, 3 periods): one profile per width, each
-    across its bed's full width."""
+    """x1 and x2 of the width sweep, reduced (10 mm cells, 3 periods, 100 steps and 10 frames per
+    period): one profile per width, each across its bed's full width."""
     shutil.copy(WIDTH_SWEEP.parent / tomllib.loads(WIDTH_SWEEP.read_text())["base"], tmp_path)
     text, count = re.subn(r'^"bed\.width"\s*=.*$', '"bed.width" = [0.20, 0.40]', WIDTH_SWEEP.read_text(),
                           flags=re.M)
     assert count == 1
     (tmp_path / WIDTH_SWEEP.name).write_text(text)
-    run_foam(f"vibrobed-case sweep {WIDTH_SWEEP.name} --set 'mesh.cell_size=10 mm' "
-             f"--set time.end_periods={PERIODS}", cwd=tmp_path, log="log.sweep", timeout=1200)
+    run_foam(f"vibrobed-case sweep {WIDTH_SWEEP.name} --set 'mesh.cell_size=10 mm' --set time.end_periods={PERIODS} "
+             f"--set time.min_steps_per_period=100 --set time.frames_per_period={FRAMES}",
+             cwd=tmp_path, log="log.sweep", timeout=1200)
     run_foam("vibrobed map sweep-width.csv --output width-map --bands 0.02", cwd=tmp_path, log="log.map")
     output = tmp_path / "width-map"
     assert (output / "scaleup.png").stat().st_size > 10_000
