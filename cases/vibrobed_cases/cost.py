@@ -11,8 +11,10 @@ square of the cell size.  Both coefficients were measured with
 ``VIBROBED_END_PERIODS=1 ./Allrun`` of tutorials/vibratedTwoPhaseEulerFoam/vibratedBed2D
 on 1 rank (4 mm cells, 4350 cells: 742 steps, 25.9 s ExecutionTime); the figures
 and the checks against other runs are in docs/commands/cluster.md.  The
-wall time on R ranks is CPU / R (ideal scaling).  CFD-DEM cases are not covered
-(their cost is the DEM's).
+wall time on R ranks is CPU / (R * E), E the parallel efficiency measured on 2 ranks
+at the case's cells per rank (tests/benchmarks/test_parallel_scaling.py; interpolated
+in log(cells per rank), held at the ends; more than 2 ranks were not measured).
+CFD-DEM cases are not covered (their cost is the DEM's).
 
 License: GPL-3.0-or-later
 """
@@ -20,6 +22,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
 
 from .params import Params
 
@@ -30,6 +34,18 @@ FIT_CELL_SIZE = 0.004
 FIT_SOURCE = ("tutorials/vibratedTwoPhaseEulerFoam/vibratedBed2D, 1 period on 1 rank, "
               "4 mm cells (4350), 742 steps, 25.9 s CPU")
 
+#: measured 2-rank parallel efficiency (speed-up / 2) against cells per rank: the
+#: tutorial's bed at 4, 3 and 2 mm, bubbling (docs/commands/cluster.md, "Ranks per cell count")
+EFFICIENCY_CELLS_PER_RANK = (2175.0, 3920.0, 8750.0)
+EFFICIENCY = (0.70, 0.70, 0.77)
+
+
+def parallel_efficiency(cells: int, ranks: int) -> float:
+    """E of a run of ``cells`` on ``ranks`` (1 on one rank)."""
+    if ranks <= 1:
+        return 1.0
+    return float(np.interp(np.log(cells / ranks), np.log(EFFICIENCY_CELLS_PER_RANK), EFFICIENCY))
+
 
 @dataclass(frozen=True)
 class Prediction:
@@ -39,8 +55,12 @@ class Prediction:
     ranks: int
 
     @property
+    def efficiency(self) -> float:
+        return parallel_efficiency(self.cells, self.ranks)
+
+    @property
     def wall_seconds(self) -> float:
-        return self.cpu_seconds / self.ranks
+        return self.cpu_seconds / (self.ranks * self.efficiency)
 
 
 def predict(params: Params, end_time: float | None = None) -> Prediction | None:
@@ -70,7 +90,8 @@ def summary_line(params: Params) -> str:
     if p is None:
         return "  cost          no prediction for CFD-DEM (the DEM dominates; see the solver docs)"
     per = f"{CPU_PER_CELL_STEP * 1e6:.1f} us"
-    wall = f", ~{duration(p.wall_seconds)} wall on {p.ranks} ranks" if p.ranks > 1 else ""
+    wall = (f", ~{duration(p.wall_seconds)} wall on {p.ranks} ranks ({p.efficiency:.0%} "
+            "parallel efficiency)" if p.ranks > 1 else "")
     return (f"  cost          ~{duration(p.cpu_seconds)} CPU ({p.steps:.0f} steps x {p.cells} "
             f"cells x {per}){wall}")
 
@@ -90,5 +111,6 @@ def as_dict(prediction: Prediction | None) -> dict[str, Any] | None:
         return None
     return {"steps": prediction.steps, "cells": prediction.cells,
             "cpu_seconds": prediction.cpu_seconds, "wall_seconds": prediction.wall_seconds,
-            "ranks": prediction.ranks, "cpu_per_cell_step": CPU_PER_CELL_STEP,
+            "ranks": prediction.ranks, "efficiency": prediction.efficiency,
+            "cpu_per_cell_step": CPU_PER_CELL_STEP,
             "fit": FIT_SOURCE}

@@ -26,10 +26,30 @@ def test_the_fit_reproduces_its_own_run():
     assert p.cells == 4350
     assert p.steps == pytest.approx(742)
     assert p.cpu_seconds == pytest.approx(25.9)
-    # longer runs add dt_max steps; 2 ranks halve the wall time
+    # longer runs add dt_max steps; 2 ranks (2175 cells each) at the efficiency measured there
     q = cost.predict(load(TUTORIAL, ["time.end_periods=3"]))
-    assert q.steps == pytest.approx(742 + 2 * 200) and q.wall_seconds == q.cpu_seconds / 2
+    assert q.steps == pytest.approx(742 + 2 * 200) and q.efficiency == pytest.approx(0.70)
+    assert q.wall_seconds == pytest.approx(q.cpu_seconds / (2 * 0.70))
+    assert p.efficiency == 1 and p.wall_seconds == p.cpu_seconds
     assert cost.predict(load(TUTORIAL, ['case.solver="cfd-dem"', "vibration.start=0.1"])) is None
+
+
+def test_parallel_efficiency_of_the_measured_scaling():
+    # the measured points (cells per rank) are reproduced, the ends are held
+    for per_rank, e in zip(cost.EFFICIENCY_CELLS_PER_RANK, cost.EFFICIENCY):
+        assert cost.parallel_efficiency(int(2 * per_rank), 2) == pytest.approx(e)
+    assert cost.parallel_efficiency(200, 2) == pytest.approx(cost.EFFICIENCY[0])
+    assert cost.parallel_efficiency(10**7, 8) == pytest.approx(cost.EFFICIENCY[-1])
+    assert cost.parallel_efficiency(10**7, 1) == 1.0
+    # between 3920 and 8750 cells per rank it lies between their efficiencies, at the
+    # log-midpoint halfway
+    mid = (3920 * 8750) ** 0.5
+    assert cost.parallel_efficiency(int(round(2 * mid)), 2) == pytest.approx(
+        (cost.EFFICIENCY[1] + cost.EFFICIENCY[2]) / 2, abs=1e-4)
+    # the 2 mm tutorial bed (17 500 cells) on 2 ranks: wall = CPU / (2 x 0.77)
+    p = cost.predict(load(TUTORIAL, ['mesh.cell_size="2 mm"']))
+    assert p.cells == 17500 and p.wall_seconds == pytest.approx(p.cpu_seconds / (2 * 0.77))
+    assert "77% parallel efficiency" in cost.summary_line(load(TUTORIAL, ['mesh.cell_size="2 mm"']))
 
 
 def test_time_limit_warning():
