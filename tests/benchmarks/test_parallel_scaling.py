@@ -33,10 +33,12 @@ from __future__ import annotations
 import os
 import re
 import resource
+import shutil
 import statistics
 import subprocess
 import time
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -146,19 +148,18 @@ ABORT = """functions
     {{
         type    abort;
         libs    ("libutilityFunctionObjects.so");
-        file    "{file}";
+        file    "STOP";
         action  noWriteNow;
     }}
 """
 
 
-def _add_stop_trigger(case: Path) -> Path:
+def _add_stop_trigger(case: Path) -> None:
     """The stock abort function object, watching <case>/STOP (checked by the master)."""
     control = case / "system" / "controlDict"
     text = control.read_text()
     assert "stopAfterSteps" not in text
-    control.write_text(text.replace("functions\n{\n", ABORT.format(file=case / "STOP"), 1))
-    return case / "STOP"
+    control.write_text(text.replace("functions\n{\n", ABORT.format(), 1))
 
 
 def run_steps(cmd: Sequence[str], case: Path, env: dict[str, str], log_name: str) -> StepLog:
@@ -192,6 +193,22 @@ def run_steps(cmd: Sequence[str], case: Path, env: dict[str, str], log_name: str
     assert proc.returncode == 0 and "FOAM FATAL" not in text, text[-3000:]
     assert len(steps.starts) > WARMUP + STEPS, f"{case}: the run ended after {len(steps.starts)} steps"
     return steps
+
+
+def _side_by_side(case: Path, env: dict[str, str], r: int) -> tuple[float, Machine]:
+    """Two serial runs of the case at once (the case and a copy), as a sweep's jobs run side
+    by side: their mean time per step shows what the two cores give without any MPI."""
+    twin = case.with_name(case.name + "-twin")
+    if not twin.exists():
+        shutil.copytree(case, twin, ignore=shutil.ignore_patterns("processor*", "log.*",
+                                                                  "postProcessing"))
+    machine = Machine()
+    machine.start()
+    with ThreadPoolExecutor(2) as pool:
+        logs = list(pool.map(lambda c: run_steps(["vibratedTwoPhaseEulerFoam"], c, env,
+                                                 f"log.twin.{r}"), (case, twin)))
+    machine.stop()
+    return statistics.fmean(log.per_step() for log in logs), machine
 
 
 def _generate(run_foam, case: Path, sets: list[str]) -> Path:
@@ -243,6 +260,7 @@ def test_two_fluid_scaling(foam_env, run_foam, tmp_path):
     for size in CELL_SIZES_MM:
         case, cells, balance = _prepare_mesh(run_foam, tmp_path, size, source)
         runs: dict[int, list[StepLog]] = {1: [], 2: []}
+        twins: list[tuple[float, Machine]] = []
         for r in range(REPEATS):
             for ranks in (1, 2):
                 run_foam("rm -rf postProcessing", cwd=case)
@@ -257,21 +275,26 @@ def test_two_fluid_scaling(foam_env, run_foam, tmp_path):
                       f"solve {s['solve'] * 1e3:.1f} ms, function objects {s['fo'] * 1e3:.1f} ms "
                       f"({s['fo_frame'] * 1e3:.1f} ms on the {s['frames']} frame steps), "
                       f"p_rgh GAMG {s['p_its']:.1f} its/step; {log.machine}", end="")
+            twins.append(_side_by_side(case, foam_env, r))
+            print(f"\n[scaling] {size:g} mm two serial runs side by side pass {r + 1}: "
+                  f"{twins[-1][0] * 1e3:.1f} ms/step each; {twins[-1][1]}", end="")
         best = {n: min(v, key=StepLog.per_step) for n, v in runs.items()}
         t1, t2 = best[1].per_step(), best[2].per_step()
-        rows.append((size, cells, balance, best, t1 / t2))
+        rows.append((size, cells, balance, best, t1 / t2, min(twins, key=lambda t: t[0])))
         assert t1 > 0 and t2 > 0
     print(f"\n[scaling] two-fluid, {STEPS} steps after {WARMUP}, {start}, fastest of {REPEATS}:")
     print("| cells | mesh | 1 rank [ms/step] | 2 ranks [ms/step] | speed-up | efficiency | "
           "us per cell and step (1 rank) | p_rgh its/step 1/2 | frame steps' extra, 2 ranks [ms] | "
-          "decomposition | load / others' cores (1 rank; 2 ranks) |")
-    for size, cells, balance, best, speedup in rows:
+          "decomposition | 2 serial side by side [ms/step each] | their throughput / 2 | "
+          "load / others' cores (1 rank; 2 ranks; side by side) |")
+    for size, cells, balance, best, speedup, (twin, twin_machine) in rows:
         s1, s2 = best[1].split(), best[2].split()
         print(f"| {cells} | {size:g} mm | {best[1].per_step() * 1e3:.1f} | "
               f"{best[2].per_step() * 1e3:.1f} | {speedup:.2f} | {speedup / 2:.0%} | "
               f"{best[1].per_step() / cells * 1e6:.1f} | {s1['p_its']:.1f}/{s2['p_its']:.1f} | "
-              f"{(s2['fo_frame'] - s2['fo']) * 1e3:.1f} | {balance} | "
-              f"{best[1].machine}; {best[2].machine} |")
+              f"{(s2['fo_frame'] - s2['fo']) * 1e3:.1f} | {balance} | {twin * 1e3:.1f} | "
+              f"{best[1].per_step() / twin:.0%} | "
+              f"{best[1].machine}; {best[2].machine}; {twin_machine} |")
 
 
 # ---------------------------------------------------------------------- CFD-DEM runs
