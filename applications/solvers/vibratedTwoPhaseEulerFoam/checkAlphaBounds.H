@@ -4,7 +4,8 @@
     far above alphaMax (createStabilityChecks.H: alpha1Ceiling).
     twoPhaseSystem::solve clips an unbounded implicit solution to [0, 1]; a
     cell at alpha.particles = 1 holds no gas, and the drag model's 1/alpha.air
-    terms then end the run with a floating-point exception and no message.  The usual cause is a solids pressure too stiff for the implicit
+    terms then end the run with a floating-point exception and no message.
+    The usual cause is a solids pressure too stiff for the implicit
     particle-pressure solve, e.g. an initial packing above alphaMax with a
     frictional model whose pressure is not capped there.
     License: GPL-3.0-or-later
@@ -42,19 +43,24 @@
     {
         reduce(aMin, minOp<scalar>());
         FatalErrorInFunction
-            << alpha1.name() << " left [0, 1) after the phase-fraction solve at t = "
-            << runTime.timeName() << ": " << nBad << " cell(s) with NaN/Inf or a value"
-            << " outside [0, 1) (min " << aMin << ", max " << aMax << "; first bad cell "
-            << badCell << " on processor " << Pstream::myProcNo() << ")." << nl
-            << "    The solids pressure is too stiff for the implicit particle-pressure"
-            << " solve.  Initial packing: max " << alpha1StartMax << " against alphaMax "
-            << phase1.alphaMax() << " (constant/phaseProperties); a packing above alphaMax"
-            << " needs a frictional model defined there (SchaefferAlphaMax)." << nl
-            << "    GuoBoyce and SrivastavaSundaresan diverge at alphaMax: start where"
-            << " dPf/dalpha is below about 1e7 Pa (see frictionalCurves): GuoBoyce"
-            << " alpha <= alphaMax, SrivastavaSundaresan (Fr 0.05, r 2, s 5)"
-            << " alpha <= alphaMax - 0.025.  A smaller deltaT alone does not make an"
-            << " over-packed start sound (3e-6 s runs, but the bed is blown apart)."
+            << alpha1.name()
+            << " left [0, 1) after the phase-fraction solve at t = "
+            << runTime.timeName() << ": " << nBad
+            << " cell(s) with NaN/Inf or a value outside [0, 1) (min " << aMin
+            << ", max " << aMax << "; first bad cell " << badCell
+            << " on processor " << Pstream::myProcNo() << ")." << nl
+            << "    The solids pressure is too stiff for the implicit"
+            << " particle-pressure solve.  Initial packing: max "
+            << alpha1StartMax << " against alphaMax " << phase1.alphaMax()
+            << " (constant/phaseProperties); a packing above alphaMax needs a"
+            << " frictional model defined there (SchaefferAlphaMax)." << nl
+            << "    GuoBoyce and SrivastavaSundaresan diverge at alphaMax:"
+            << " start where dPf/dalpha is below about 1e7 Pa (see"
+            << " frictionalCurves): GuoBoyce alpha <= alphaMax,"
+            << " SrivastavaSundaresan (Fr 0.05, r 2, s 5)"
+            << " alpha <= alphaMax - 0.025.  A smaller deltaT alone does"
+            << " not make an over-packed start sound (3e-6 s runs, but the bed"
+            << " is blown apart)."
             << exit(FatalError);
     }
 
@@ -63,22 +69,25 @@
         FatalErrorInFunction
             << alpha1.name() << " reached " << aMax << " at t = "
             << runTime.timeName() << ", above alphaMax " << phase1.alphaMax()
-            << " (initial packing " << alpha1StartMax << ") by more than alphaMaxExcess "
-            << alpha1MaxExcess << " (PIMPLE): the bed is being compacted past any packing"
-            << " the frictional model holds, and the drag (1/alpha.air) is about to"
+            << " (initial packing " << alpha1StartMax
+            << ") by more than alphaMaxExcess " << alpha1MaxExcess
+            << " (PIMPLE): the bed is being compacted past any packing the"
+            << " frictional model holds, and the drag (1/alpha.air) is about to"
             << " overflow." << nl;
         if (frictionalPressureGradient == "explicit")
         {
             FatalError
-                << "    frictionalPressureGradient explicit is on (system/fvSolution"
-                << " PIMPLE): its strain-rate part of grad(P_f) is not bounded by the"
+                << "    frictionalPressureGradient explicit is on"
+                << " (system/fvSolution PIMPLE): its strain-rate part of"
+                << " grad(P_f) is not bounded by the"
                 << " implicit particle-pressure term; run with implicit." << nl;
         }
         else
         {
             FatalError
-                << "    Lower deltaT (maxCo, minStepsPerPeriod) or use a frictional model"
-                << " that holds the packing (SchaefferAlphaMax, GuoBoyce)." << nl;
+                << "    Lower deltaT (maxCo, minStepsPerPeriod) or use a"
+                << " frictional model that holds the packing"
+                << " (SchaefferAlphaMax, GuoBoyce)." << nl;
         }
         FatalError << exit(FatalError);
     }

@@ -7,7 +7,8 @@
     balance only through pPrime grad(alpha) (pressure equation), i.e. with
     the strain rate frozen.  With "explicit" the remainder
         grad(P_f) - (dP_f/dalpha) grad(alpha)
-    (the part of grad(P_f) due to the gradient of the shear rate, docs/physics.md §3)
+    (the part of grad(P_f) due to the gradient of the shear rate,
+    docs/physics.md section 3)
     is added explicitly to the solids momentum equation, so that the total
     frictional force is grad(P_f).  The frictional model is a second instance
     built from the same kineticTheoryCoeffs as the solids phase's model.

@@ -13,8 +13,9 @@ if (alpha1StartMax > phase1.alphaMax())
         << phase1.name() << " (constant/phaseProperties)" << endl;
 }
 
-// Largest admissible excess of alpha over max(alphaMax, initial packing): beyond it the bed is
-// over-compacted far past any packing the frictional model can hold, and the drag terms in
+// Largest admissible excess of alpha over max(alphaMax, initial packing):
+// beyond it the bed is over-compacted far past any packing the frictional
+// model can hold, and the drag terms in
 // 1/alpha.air are about to overflow (PIMPLE entry alphaMaxExcess, default 0.1)
 const scalar alpha1MaxExcess
 (
@@ -24,7 +25,8 @@ if (!(alpha1MaxExcess > 0))
 {
     FatalIOErrorInFunction(pimple.dict())
         << "Entry alphaMaxExcess = " << alpha1MaxExcess << " in "
-        << pimple.dict().name() << " must be positive" << nl << exit(FatalIOError);
+        << pimple.dict().name() << " must be positive" << nl
+        << exit(FatalIOError);
 }
 const scalar alpha1Ceiling
 (

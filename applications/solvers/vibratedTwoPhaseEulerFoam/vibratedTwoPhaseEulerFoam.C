@@ -11,10 +11,12 @@ Description
     twoPhaseEulerFoam: its libraries are linked and its unchanged source
     pieces are included by path; this file adds
 
-      - the frame motion (libvibroBedFrameMotion, constant/frameMotionProperties):
+      - the frame motion (libvibroBedFrameMotion,
+        constant/frameMotionProperties):
         g_eff(t) = g - a(t) written into the registered g every step, gh/ghf
         recomputed and p_rgh reset to p - rho gh so that p is continuous;
-        x, v, a and g_eff logged to postProcessing/frameMotion/<t0>/frameMotion.dat
+        x, v, a and g_eff logged to
+        postProcessing/frameMotion/<t0>/frameMotion.dat
       - time-step control deltaT <= T/minStepsPerPeriod (controlDict) beside
         the Courant limit
       - PIMPLE switch solveEnergy (default yes): "no" skips the energy
@@ -100,7 +102,7 @@ int main(int argc, char *argv[])
         while (pimple.loop())
         {
             fluid.solve();
-            #include "checkAlphaBounds.H"       // vibroBed: stop naming the cause
+            #include "checkAlphaBounds.H"  // stop naming the cause
             fluid.correct();
 
             #include "contErrs.H"

@@ -59,7 +59,8 @@ int main(int argc, char *argv[])
     argList::addOption
     (
         "dict", "file",
-        "kineticTheoryCoeffs-style dictionary, or a turbulenceProperties.<phase>"
+        "kineticTheoryCoeffs-style dictionary, or a "
+        "turbulenceProperties.<phase>"
         " file (default: built-in default coefficients for all models)"
     );
     argList::addOption("alphaMax", "value", "override alphaMax");
@@ -192,7 +193,10 @@ int main(int argc, char *argv[])
     );
 
     const dimensionedScalar aMax("alphaMax", dimless, alphaMax);
-    const dimensionedScalar aMinf("alphaMinFriction", dimless, alphaMinFriction);
+    const dimensionedScalar aMinf
+    (
+        "alphaMinFriction", dimless, alphaMinFriction
+    );
 
     // The calls kineticTheory makes
     const volScalarField pf(model->frictionalPressure(phase, aMinf, aMax));

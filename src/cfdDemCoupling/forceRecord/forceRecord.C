@@ -42,7 +42,11 @@ Foam::cfdDem::forceRecord::forceRecord
 
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * //
 
-void Foam::cfdDem::forceRecord::setForces(const labelList& tags, const vectorField& F)
+void Foam::cfdDem::forceRecord::setForces
+(
+    const labelList& tags,
+    const vectorField& F
+)
 {
     // only the master writes; every rank holds the full list after the
     // force reduction

@@ -17,7 +17,8 @@ Description
         P_c = 0                                 alpha <= alphaMinFriction
         P_c = K n_t/(alphaMax - alpha)^2        up to alphaMax - delta
               n_t = (2/pi) atan(transitionSlope (alpha - alphaMinFriction))
-        P_c = K/delta^2 + schaefferCoeff (alpha - alphaMax + delta)^schaefferExponent
+        P_c = K/delta^2
+            + schaefferCoeff (alpha - alphaMax + delta)^schaefferExponent
                                                 above alphaMax - delta
 
     P_f, mu_f follow from P_c through the Srivastava-Sundaresan dilatancy
@@ -43,7 +44,7 @@ Usage
 
         GuoBoyceCoeffs
         {
-            phi                 28.5;   // internal friction angle [deg], required
+            phi                 28.5; // friction angle [deg], required
             delta               0.01;   // optional, default 0.01
             transitionSlope     1e4;    // optional, default 1e4
             schaefferCoeff      1e24;   // [Pa] optional, default 1e24
@@ -53,7 +54,9 @@ Usage
             strainRate          cellCentred; // or faceAveraged, optional
         }
     \endverbatim
-    } } and in system/controlDict: libs ("libvibroBedFrictionalStressModels.so");
+    } }
+    and in system/controlDict:
+        libs ("libvibroBedFrictionalStressModels.so");
 
 SourceFiles
     GuoBoyceFrictionalStress.C

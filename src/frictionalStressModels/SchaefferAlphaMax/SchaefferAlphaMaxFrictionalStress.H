@@ -39,7 +39,9 @@ Usage
             muMax       100;    // [Pa s] optional, default 100
         }
     \endverbatim
-    } } and in system/controlDict: libs ("libvibroBedFrictionalStressModels.so");
+    } }
+    and in system/controlDict:
+        libs ("libvibroBedFrictionalStressModels.so");
 
 SourceFiles
     SchaefferAlphaMaxFrictionalStress.C

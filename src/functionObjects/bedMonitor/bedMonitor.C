@@ -33,7 +33,8 @@ Foam::functionObjects::bedMonitor::bedMonitor
     // The file is opened at the first write, not here: utilities that only
     // construct the function objects (decomposePar, setFields) must not
     // leave an empty bedMonitor.dat that pushes the run's data to _0.dat
-    writeFile(mesh_, name, typeName, false),  // postProcessing/<name>/<t0>/bedMonitor.dat
+    // postProcessing/<name>/<t0>/bedMonitor.dat
+    writeFile(mesh_, name, typeName, false),
     bottomPatchi_(-1),
     topPatchi_(-1),
     pName_("p"),
@@ -52,7 +53,8 @@ bool Foam::functionObjects::bedMonitor::read(const dictionary& dict)
 {
     fvMeshFunctionObject::read(dict);
     writeFile::read(dict);
-    // constructed with writeToFile = false (lazy file): the user's default is on
+    // constructed with writeToFile = false (lazy file):
+    // the user's default is on
     writeToFile_ = Pstream::master() && dict.getOrDefault("writeToFile", true);
 
     const polyBoundaryMesh& pbm = mesh_.boundaryMesh();
@@ -102,7 +104,8 @@ bool Foam::functionObjects::bedMonitor::read(const dictionary& dict)
             << "Entry alphaBed must be in (0, 1], got " << alphaBed_
             << exit(FatalIOError);
     }
-    alphaThreshold_ = dict.getOrDefault<scalar>("alphaThreshold", 0.5*alphaBed_);
+    alphaThreshold_ =
+        dict.getOrDefault<scalar>("alphaThreshold", 0.5*alphaBed_);
     if (alphaThreshold_ <= 0 || alphaThreshold_ >= 1)
     {
         FatalIOErrorInFunction(dict)
@@ -149,7 +152,10 @@ bool Foam::functionObjects::bedMonitor::read(const dictionary& dict)
 void Foam::functionObjects::bedMonitor::writeFileHeader(Ostream& os)
 {
     writeHeader(os, "Bed monitor");
-    writeHeaderValue(os, "bottomPatch", mesh_.boundaryMesh()[bottomPatchi_].name());
+    writeHeaderValue
+    (
+        os, "bottomPatch", mesh_.boundaryMesh()[bottomPatchi_].name()
+    );
     writeHeaderValue(os, "topPatch", mesh_.boundaryMesh()[topPatchi_].name());
     writeHeaderValue(os, "alpha", alphaName_);
     writeHeaderValue(os, "alphaBed", alphaBed_);
