@@ -33,6 +33,7 @@ from pathlib import Path
 
 from . import theory
 from .errors import VibrobedError
+from .readers import read_json
 
 #: The paper's optimum amplitude (Fig. 3B, at 5 Hz) and gas flow (Fig. 3C).
 PAPER_AMPLITUDE = 4.5e-3  # [m]
@@ -243,12 +244,7 @@ def recommend(inputs: DesignInputs, structure_map: dict | None = None) -> Design
 
 def load_structure_map(path: Path) -> dict:
     path = Path(path)
-    try:
-        content = json.loads(path.read_text())
-    except OSError as error:
-        raise VibrobedError(f"cannot read structure map {path}: {error.strerror}") from None
-    except json.JSONDecodeError as error:
-        raise VibrobedError(f"structure map {path} is not valid JSON: {error.msg}") from None
+    content = read_json(path, "structure map")
     if not isinstance(content, dict) or not isinstance(content.get("points"), list):
         raise VibrobedError(f"{path} is not a structure map (no 'points' list; write one with 'vibrobed map')")
     return content

@@ -44,6 +44,17 @@ class TimedFile:
 # Time series of files
 # --------------------------------------------------------------------------- #
 
+
+def read_json(path: Path, what: str, missing: str | None = None) -> object:
+    """Parsed JSON of a file; a missing or malformed file is bad data naming ``what``."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except OSError as error:
+        raise VibrobedError(missing or f"cannot read {what} {path}: {error.strerror}") from None
+    except json.JSONDecodeError as error:
+        raise VibrobedError(f"{what} {path} is not valid JSON: {error.msg}") from None
+
 def read_series_file(series_path: Path) -> list[TimedFile]:
     """Entries of a ParaView ``.series`` JSON file, sorted by time.
 
@@ -51,12 +62,7 @@ def read_series_file(series_path: Path) -> list[TimedFile]:
     file that does not exist is an error (a missing frame), not a skip.
     """
     series_path = Path(series_path)
-    try:
-        content = json.loads(series_path.read_text())
-    except OSError as error:
-        raise VibrobedError(f"cannot read series file {series_path}: {error.strerror}") from None
-    except json.JSONDecodeError as error:
-        raise VibrobedError(f"series file {series_path} is not valid JSON: {error.msg}") from None
+    content = read_json(series_path, "series file")
     entries = content.get("files") if isinstance(content, dict) else None
     if not entries:
         raise VibrobedError(f"series file {series_path} lists no files")

@@ -18,6 +18,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from .errors import VibrobedError
+from .readers import read_json
 
 SUMMARY_NAME = "summary.json"
 
@@ -73,12 +74,8 @@ def load_summary(path: Path) -> dict:
     path = Path(path)
     if path.is_dir():
         path = path / SUMMARY_NAME
-    try:
-        content = json.loads(path.read_text())
-    except OSError:
-        raise VibrobedError(f"no analysis summary at {path} (run 'vibrobed analyse' first)") from None
-    except json.JSONDecodeError as error:
-        raise VibrobedError(f"{path} is not valid JSON: {error.msg}") from None
+    content = read_json(path, "analysis summary",
+                        missing=f"no analysis summary at {path} (run 'vibrobed analyse' first)")
     content.setdefault("_path", str(path))
     return content
 

@@ -43,6 +43,7 @@ import numpy as np
 from . import theory
 from .errors import VibrobedError
 from .frames import Frame
+from .readers import read_json
 from .report import SUMMARY_NAME, load_summary
 
 #: The rows criterion.
@@ -111,10 +112,7 @@ def read_point(case_dir: Path) -> MapPoint:
     generated: dict = {}
     description = case_dir / "vibrobed-case.json"
     if description.exists():
-        try:
-            generated = json.loads(description.read_text()).get("parameters", {})
-        except json.JSONDecodeError as error:
-            raise VibrobedError(f"{description} is not valid JSON: {error.msg}") from None
+        generated = read_json(description, "case description").get("parameters", {})
     recorded = summary.get("parameters") or {}
 
     def value(section: str, key: str, *aliases: str) -> float | None:

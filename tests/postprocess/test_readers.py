@@ -289,3 +289,18 @@ def test_internal_field_binary_matches_ascii(tmp_path):
     raw = binary.read_bytes()
     assert b"binary" in raw[:200] and b"7(0 " not in raw and b"7(0." not in raw
     assert np.array_equal(readers.read_internal_field(binary), readers.read_internal_field(ascii_))
+
+
+def test_read_json_names_what_is_missing_or_malformed(tmp_path):
+    from vibrobed.readers import read_json
+    good = tmp_path / "good.json"
+    good.write_text('{"points": [1, 2]}')
+    assert read_json(good, "structure map") == {"points": [1, 2]}
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    with pytest.raises(VibrobedError, match="structure map .*bad.json is not valid JSON"):
+        read_json(bad, "structure map")
+    with pytest.raises(VibrobedError, match="cannot read series file"):
+        read_json(tmp_path / "absent.json", "series file")
+    with pytest.raises(VibrobedError, match="run it first"):
+        read_json(tmp_path / "absent.json", "summary", missing="no summary: run it first")
