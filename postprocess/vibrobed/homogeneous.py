@@ -193,15 +193,19 @@ def bubbling_onset(material: BedMaterial, bed_height: float = 0.1, alpha_low: fl
     return BubblingOnset(alpha_pack, umf, None, None)
 
 
-def table(material: BedMaterial, alphas: np.ndarray, nu: float = 0.0) -> list[dict[str, float | bool]]:
-    """Rows of alpha, U_h/U_mf, u_k, u_e, stable, fastest wavelength and growth rate."""
-    onset = bubbling_onset(material)
+def table(material: BedMaterial, alphas: np.ndarray, umf: float,
+          viscosity: float = 0.0) -> list[dict[str, float | bool]]:
+    """Rows of alpha, U_h/U_mf, u_k, u_e, stable, fastest wavelength and growth rate.
+
+    ``viscosity`` is the particle-phase dynamic viscosity mu_s [Pa s]; nu = mu_s/(alpha rho_p).
+    """
     rows = []
     for alpha in alphas:
         speeds = wave_speeds(material, float(alpha))
+        nu = viscosity / (float(alpha) * material.rho_p)
         wavelength, rate = most_unstable_wavelength(speeds, nu)
         rows.append({
-            "alpha": float(alpha), "U": speeds.superficial_u, "U_Umf": speeds.superficial_u / onset.umf,
+            "alpha": float(alpha), "U": speeds.superficial_u, "U_Umf": speeds.superficial_u / umf,
             "u_k": speeds.u_k, "u_e": speeds.u_e, "dPs_dalpha": speeds.elastic_modulus, "tau": speeds.tau,
             "stable": speeds.stable, "fastest_wavelength": wavelength, "fastest_growth_rate": rate,
         })
@@ -244,8 +248,7 @@ def cmd_wave_speeds(args) -> int:
                            model=args.model, strain_rate=args.strain_rate, theta=args.theta)
     onset = bubbling_onset(material, args.h0)
     alphas = np.round(np.arange(onset.alpha_pack, 0.449, -0.01), 4)
-    nu = args.viscosity / (material.rho_p * 0.6)
-    rows = table(material, alphas, nu)
+    rows = table(material, alphas, onset.umf, args.viscosity)
     print(f"{args.model}: settled bed at alpha = {onset.alpha_pack:.4f}, U_mf = {onset.umf:.4f} m/s (Gidaspow drag)")
     if onset.alpha_onset is None:
         print("uniform bed stable (u_e > u_k) down to alpha = 0.3")
