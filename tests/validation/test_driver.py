@@ -24,6 +24,14 @@ def test_operating_point_maps_both_paper_conditions():
     assert OP["U_Umf_ss"] / OP["U_Umf"] == __import__("pytest").approx(1.25 / 1.37, rel=0.01)
 
 
+def test_runs_at_the_papers_own_gas_flow():
+    # no remapped velocity: U/Umf is the paper's over the Umf measured in the solver
+    runs = drv.expand(drv.SCENES, "quick", ["ladder", "ss125", "free"])
+    assert OP["U_Umf"] == 1.37 and isinstance(OP["Umf"], float)
+    assert {r.U_Umf for r in runs} == {1.37, 1.25}
+    assert all(r.overrides["numerics.face_momentum"] is True for r in runs)
+
+
 def test_shared_runs_appear_once():
     runs = drv.expand(drv.SCENES, "quick", ["ladder", "frequency", "free", "ss125", "fine", "dem"])
     names = [r.name for r in runs]
@@ -47,7 +55,7 @@ def test_shared_runs_appear_once():
 
 def test_full_profile_is_finer_and_longer():
     q = drv.expand(drv.SCENES, "quick", ["ladder"])
-    f = drv.expand(drv.SCENES, "full", ["ladder"])
+    f = drv.expand(drv.SCENES, "full", ["ladder", "fine"])
     assert min(r.cell_mm for r in f) < min(r.cell_mm for r in q)
     assert f[0].end_periods > q[0].end_periods
 

@@ -47,3 +47,30 @@ def test_missing_quantity_counts_full_error():
     m = rep.metrics(summary(0.5, 0.5, db=None))
     assert rep.rel_err(m["D_b"], 0.02) == 1.0
     assert math.isnan(rep.rel_err(0.1, None))
+
+
+def _run(model, summ, U=1.37, A=4.5e-3):
+    m = rep.metrics(summ)
+    return {"model": model, "cell_mm": 2.0, "U_Umf": U, "amplitude": A, "kind": "tfm",
+            "m": m, "verdict": rep.verdict(m)}
+
+
+def test_statements_say_by_how_much_a_target_is_missed():
+    # grey 8 mm voids, r(2T) ~ r(T), one per row: every miss is stated with its size
+    vib = _run("GuoBoyce", summary(0.40, 0.38, db=0.0083, per_row=1.0, per_frame=1.0))
+    free = _run("GuoBoyce", summary(None, None, db=None, per_frame=0.0), A=0.0)
+    text = "\n".join(rep._statements([vib], free, vib, None, None, None, {}, 1.25))
+    assert "does NOT match" in text
+    assert "short by 0.28" in text                      # 0.3 - (0.40 - 0.38)
+    assert "outside by 8.7 mm" in text                  # 17 mm - 8.3 mm
+    assert "ratio cannot be formed" in text             # the uniform free bed has no r
+
+
+def test_statements_accept_the_paper_lattice():
+    vib = _run("GuoBoyce", summary(0.75, 0.25, db=0.021, per_row=3.0))
+    free = _run("GuoBoyce", summary(0.07, 0.06), A=0.0)
+    freq = {"peak_frequency": 5.0, "f_r_star_bed": 3.31, "f_rc_star": 5.2}
+    text = "\n".join(rep._statements([vib], free, vib, freq, None, None, {}, 1.25))
+    assert "→ matches." in text and "does NOT" not in text
+    assert "vibrated/free r(2T) = 10.71" in text
+    assert "outside" not in text and "short by" not in text

@@ -284,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenes", nargs="+", default=list(ALL_SCENES), choices=ALL_SCENES,
                     help="scenes to run (default: all)")
     ap.add_argument("--quick", action="store_true",
-                    help="reduced profile: 10/8/6 mm ladder, 15 periods (3 s), 5 spin-up")
+                    help="the quick profile of the scenes file (4/3/2 mm ladder, 20 periods)")
     ap.add_argument("--profile", choices=("quick", "full"), default=None,
                     help="profile of scenes.toml (default: full, or quick with --quick)")
     ap.add_argument("--jobs", type=int, default=2, help="TFM runs at a time (1 rank each)")

@@ -26,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from ..foamenv import repo_root
 from ..provenance import oldest_commit, provenance_line
+from ..structuremap import MIN_BUBBLES_PER_ROW, MIN_CONTRAST
 from ..theory import PAPER_TABLE1
 
 REPO = repo_root()
@@ -39,10 +40,16 @@ EXPERIMENT = {"D_b": _ROW2["D_b"] / 1000, "D_b_sd": _ROW2["D_b_sd"] / 1000, "u_b
 PAPER_FIG6 = {"SchaefferAlphaMax": "no alternating rows at any tried condition",
               "SrivastavaSundaresan": "rows only at U/Umf = 1.25, bubble size and spacing off",
               "GuoBoyce": "rows, D_b and spacing near the experiment (U/Umf = 1.37)"}
-# structure criterion (r(2T) alone is not proof: docs/physics.md, structure measure)
-ROWS_DR = 0.10          # r(2T) - r(T) at least this
-ROWS_PER_ROW = 2.0      # and at least this many bubbles per row on average
+# structure criterion (r(2T) alone is not proof: docs/physics.md, structure measure), the one
+# the structure map uses: r(2T) - r(T) at least ROWS_DR and ROWS_PER_ROW bubbles per row
+ROWS_DR = MIN_CONTRAST
+ROWS_PER_ROW = MIN_BUBBLES_PER_ROW
 ERROR_KEYS = ("D_b", "u_b", "lambda_V", "r2T")
+# the remaining targets of the paper's numbers: vibrated r(2T) at least FIG4B_RATIO x free
+# (Fig. 4B), lambda_V within LAMBDA_V_TOL of 62 mm, the r(2T) peak within PEAK_TOL_HZ of 5 Hz
+FIG4B_RATIO = 5.0
+LAMBDA_V_TOL = 0.20
+PEAK_TOL_HZ = 1.0
 
 
 # ----------------------------------------------------------------------------- metrics
@@ -188,7 +195,10 @@ def _operating_point_text(op: dict) -> str:
                else f"Umf from the {umf} correlation")
         text = (f"Gas flow: {src}; the paper's structured condition U/Umf = {op['paper_U_Umf']:g} "
                 f"is run at U/Umf = {op['U_Umf']:g}, Srivastava–Sundaresan's U/Umf = "
-                f"{op['paper_U_Umf_ss']:g} at {op['U_Umf_ss']:g}.")
+                f"{op['paper_U_Umf_ss']:g} at {op['U_Umf_ss']:g}")
+        if isinstance(umf, (int, float)):
+            text += (f" (U = {op['U_Umf'] * umf:.4f} and {op['U_Umf_ss'] * umf:.4f} m/s)")
+        text += "."
     if op.get("note"):
         text += " " + op["note"].strip()
     return text
@@ -499,9 +509,11 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
             f"first {ps['spin_up_periods']:g} periods not correlated; 2D bed 0.20 × 0.35 m, "
             "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, phi = 28.5°, 1 rank per run. "
             + _operating_point_text(op)
-            + (" This is the **quick ladder** for a shared 2-core machine: short runs, coarse "
-               "meshes (a 20 mm bubble would be 2–5 cells wide), few correlated pairs — read every number below "
-               "as a coarse-mesh, short-time result." if prof == "quick" else ""), "",
+            + (f" This is the **quick ladder** for a shared 2-core machine: "
+               f"{ps['end_periods']:g}-period runs (a 20 mm bubble is "
+               f"{20 / max(ps['cell_sizes']):.0f}–{20 / min(ps['cell_sizes']):.0f} cells wide), "
+               "few correlated pairs — read every number below as a short-time result."
+               if prof == "quick" else ""), "",
             f"Regenerate: `source etc/bashrc && {cmd}` (finished runs are reused; "
             "`--no-run` rewrites the report only). Full ladder: `bin/vibrobed-validate` "
             "(see docs/commands/vibrobed-validate.md).", "",
@@ -805,22 +817,40 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
             agree = "does NOT match"
         line = (f"- {run_label(r)}: verdict **{r['verdict']}**, paper expects **{exp}** → {agree}."
                 f" r(2T) = {_f(m['r2T'], 1, 3)} vs ≈ 0.6–0.8")
+        dr = _dr(m)
+        if dr is not None:
+            line += (f"; r(2T) − r(T) = {dr:.3f} (target ≥ {ROWS_DR:g}"
+                     + (")" if dr >= ROWS_DR else f", short by {ROWS_DR - dr:.2f})"))
+        if m["per_row"] is not None:
+            line += (f"; {m['per_row']:.1f} bubbles per row (target ≥ {ROWS_PER_ROW:g})")
         if m["D_b"] is not None:
-            dd = (m["D_b"] - EXPERIMENT["D_b"]) / EXPERIMENT["D_b"] * 100
-            line += f"; D_b = {_f(m['D_b'], 1e3, 1)} mm ({dd:+.0f} % vs 20 ± 3 mm)"
+            lo, hi = (EXPERIMENT["D_b"] - EXPERIMENT["D_b_sd"], EXPERIMENT["D_b"] + EXPERIMENT["D_b_sd"])
+            miss = max(lo - m["D_b"], m["D_b"] - hi, 0.0)
+            line += (f"; D_b = {_f(m['D_b'], 1e3, 1)} mm (target 20 ± 3 mm"
+                     + (")" if miss == 0 else f", outside by {miss * 1e3:.1f} mm)"))
         if m["u_b"] is not None:
             line += f"; u_b = {_f(m['u_b'])} m/s (exp. 0.31 ± 0.04)"
         if m["lambda_V"] is not None:
-            line += f"; λ_V = {_f(m['lambda_V'], 1e3, 1)} mm (exp. ≈ 62)"
+            dl = (m["lambda_V"] - EXPERIMENT["lambda_V"]) / EXPERIMENT["lambda_V"] * 100
+            line += (f"; λ_V = {_f(m['lambda_V'], 1e3, 1)} mm ({dl:+.0f} % of 62 mm, target "
+                     f"within ±{LAMBDA_V_TOL * 100:.0f} %)")
         S.append(line + ".")
-    if free and vib and free["m"]["r2T"] and vib["m"]["r2T"]:
-        ratio = vib["m"]["r2T"] / free["m"]["r2T"] if free["m"]["r2T"] > 0 else float("inf")
-        S.append(f"- Fig. 4B gap: vibrated/free r(2T) = {ratio:.2f} (paper ≈ 10) → "
-                 + ("matches the order of magnitude." if ratio >= 3 else "does NOT match."))
+    if free and vib:
+        rf, rv = free["m"]["r2T"], vib["m"]["r2T"]
+        if rf is not None and rv is not None and rf > 0:
+            ratio = rv / rf
+            S.append(f"- Fig. 4B gap: vibrated/free r(2T) = {ratio:.2f} (target ≥ {FIG4B_RATIO:g}, "
+                     "paper ≈ 10) → " + ("matches." if ratio >= FIG4B_RATIO else
+                                         f"does NOT match (short by a factor {FIG4B_RATIO / ratio:.1f})."))
+        elif rf is None:
+            S.append(f"- Fig. 4B gap: the free bed's r(2T) is undefined (it stays uniform: no "
+                     f"bubbling to correlate; vibrated r(2T) = {_f(rv, 1, 3)}), so the ratio cannot be "
+                     "formed → does NOT match (the paper's free bed bubbles chaotically).")
     if freq and freq["peak_frequency"] is not None:
-        S.append(f"- Fig. 3A: r(2T) peaks at {freq['peak_frequency']:g} Hz (paper 5 Hz; "
-                 f"f_r* Eq. 1 = {_f(freq['f_r_star_bed'])} Hz, f_r,c* = {_f(freq['f_rc_star'])} Hz) → "
-                 + ("matches." if abs(freq["peak_frequency"] - 5.0) < 0.5 else "does NOT match."))
+        S.append(f"- Fig. 3A: r(2T) peaks at {freq['peak_frequency']:g} Hz (target within "
+                 f"{PEAK_TOL_HZ:g} Hz of 5 Hz; f_r* Eq. 1 = {_f(freq['f_r_star_bed'])} Hz, f_r,c* = "
+                 f"{_f(freq['f_rc_star'])} Hz) → "
+                 + ("matches." if abs(freq["peak_frequency"] - 5.0) <= PEAK_TOL_HZ else "does NOT match."))
     if th_pt:
         S.append(f"- Analytical model: reproduces Table 1's model columns (section 5); at D_b = 20 "
                  f"mm u_b* is {th_pt['parts']['u_b'] * 100:.1f} % and λ_V* "
