@@ -232,6 +232,15 @@ SCHEMA: dict[str, Section] = {
                                     "UrCourantMinAlpha; 0 = every face, as upstream)", "-",
                                     min=0, lt=0.5),
     }),
+    "kinetic_theory": Section(optional=True, absent="left out, the algebraic (local-equilibrium) "
+                              "granular temperature", doc="granular temperature of the "
+                              "particles' kinetic theory (two-fluid)", keys={
+        "granular_temperature": Key((str,), "algebraic", "'algebraic': local equilibrium of "
+                                    "production and dissipation (kineticTheory equilibrium on); "
+                                    "'transport': its own transport equation, so agitation made "
+                                    "around bubbles is carried into the emulsion (equilibrium "
+                                    "off)", choices=("algebraic", "transport")),
+    }),
     "perturbation": Section(optional=True, absent="left out, a uniform initial bed and inlet",
                             doc="seeded symmetry breaking: a real bed is never uniform", keys={
         "alpha_amplitude": Key(NUM, 0.0, "initial solids fraction of each bed cell: alpha_init + "
