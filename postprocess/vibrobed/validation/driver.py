@@ -298,6 +298,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-report", action="store_true", help="run, but do not write the report")
     ap.add_argument("--no-tests", action="store_true",
                     help="do not run the report's validation tests afterwards")
+    ap.add_argument("--finest-first", action="store_true",
+                    help="run the finest cells first (the runs the report's model table needs "
+                         "most), instead of the cheap, coarse ones")
     ap.add_argument("--deadline", type=float, default=None,
                     help="start no new run after this many minutes (report what finished)")
     args = ap.parse_args(argv)
@@ -310,6 +313,8 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     runs = expand(args.scenes_file, profile, args.scenes)
+    if args.finest_first:
+        runs.sort(key=lambda r: (r.kind == "dem", r.cell_mm))     # stable: scene order kept
     todo = [r for r in runs if not is_done(runs_dir / r.name, r)]
     say(f"vibrobed-validate: profile {profile}, {len(runs)} runs "
         f"({len(runs) - len(todo)} finished, {len(todo)} to run) in {runs_dir}")
