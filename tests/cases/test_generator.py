@@ -168,3 +168,19 @@ def test_variants_run_a_few_steps(tmp_path, variant, run_foam):
     expected = load(case / "params.toml").resolved["solids_mass"]
     assert mass[0] == pytest.approx(expected, rel=1e-3)
     assert max(abs(m / mass[0] - 1) for m in mass) < 1e-5
+
+
+@pytest.mark.foam
+@pytest.mark.mpi
+def test_two_rank_run_ending_between_write_times_succeeds(tmp_path, run_foam):
+    """A 2-rank case whose end is not a write time (nothing new to reconstruct) and that skips
+    the analysis still ends with exit status 0: the run itself succeeded."""
+    case = tmp_path / "c"
+    write_case(load(EXAMPLE, ["bed.width=0.05", "bed.height=0.1", "bed.h0=0.04",
+                              "mesh.cell_size='5 mm'", "time.end_periods=0.05",
+                              "time.write_periods=1", "run.ranks=2", "run.analyse=false"]), case)
+    proc = run_foam("./Allrun", cwd=case, log="log.Allrun", timeout=600)
+    assert proc.returncode == 0
+    log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
+    assert re.search(r"^End\s*$", log, re.M)
+    assert (case / "log.reconstructPar").is_file()
