@@ -77,3 +77,12 @@ def test_solver_times_reads_last_clock(tmp_path):
                    "Time = 0.4\n\nExecutionTime = 12.25 s  ClockTime = 30 s\n\nEnd\n")
     t = drv.solver_times(log)
     assert t == {"cpu_s": 12.25, "clock_s": 30.0, "sim_time_s": 0.4, "time_steps": 2}
+
+
+def test_set_by_applies_only_to_the_matching_point():
+    scene = {"set_by": {"vibration.frequency": {"6.0": {"time.max_co": 0.3}}}}
+    assert drv.point_overrides(scene, {"vibration.frequency": 6}) == {"time.max_co": 0.3}
+    assert drv.point_overrides(scene, {"vibration.frequency": 4.0}) == {}
+    runs = drv.expand(drv.SCENES, "quick", ["frequency"])
+    by_f = {r.frequency: r.overrides for r in runs}
+    assert by_f[6.0]["time.max_co"] == 0.3 and "time.max_co" not in by_f[4.0]

@@ -77,6 +77,24 @@ def operating_point(spec: dict) -> dict:
     return op
 
 
+def point_overrides(scene: dict, ov: dict[str, object]) -> dict[str, object]:
+    """The scene's ``set_by`` entries that apply to one point: ``set_by = { "<key>" = { "<value>"
+    = { ... } } }`` adds overrides to the points whose ``<key>`` has that value (e.g. a smaller
+    Courant number at the stiffest frequency only)."""
+    extra: dict[str, object] = {}
+    for key, by_value in scene.get("set_by", {}).items():
+        if key not in ov:
+            continue
+        for value, sets in by_value.items():
+            try:
+                match = float(value) == float(ov[key])      # "6" and 6.0 alike
+            except (TypeError, ValueError):
+                match = str(value) == str(ov[key])
+            if match:
+                extra.update(sets)
+    return extra
+
+
 def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
     """The runs the chosen scenes need (shared runs appear once, listing every scene)."""
     spec = tomllib.loads(scenes_file.read_text())
@@ -117,6 +135,7 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                     ov = dict(common)
                     ov.update(scene.get("set", {}))
                     ov.update(pt)
+                    ov.update(point_overrides(scene, ov))
                     ov["friction.model"] = model
                     ov["mesh.cell_size"] = f"{_fmt(cell)} mm"
                     ov["time.end_periods"] = periods
