@@ -75,3 +75,18 @@ def test_mpi_helper_runs_two_ranks(tmp_path: Path, run_foam, repo_dir: Path) -> 
     assert "nProcs : 2" in out
     assert "Mesh OK." in out
     assert re.search(r"^\s*cells:\s+32$", out, re.M)
+
+
+def test_sourcing_again_in_a_child_shell_keeps_the_vibrobed_python_first() -> None:
+    """A script that sources etc/bashrc again (Allrun wrappers, nohup jobs) must still find the
+    vibrobed package: OpenFOAM's own bashrc puts its platform bin/ (with a python3) first."""
+    import subprocess
+    script = (f"source {REPO}/etc/bashrc > /dev/null 2>&1; "
+              f"bash -c 'source {REPO}/etc/bashrc > /dev/null 2>&1; "
+              "python3 -c \"import vibrobed, sys; print(sys.prefix)\"; echo \"$PATH\"'")
+    proc = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    prefix, path = proc.stdout.strip().splitlines()[-2:]
+    entries = path.split(":")
+    assert entries[0].endswith("/bin") and Path(entries[0]).parent == Path(prefix)
+    assert len(entries) == len(set(entries))          # each folder once
