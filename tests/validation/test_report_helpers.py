@@ -69,8 +69,18 @@ def test_statements_say_by_how_much_a_target_is_missed():
 def test_statements_accept_the_paper_lattice():
     vib = _run("GuoBoyce", summary(0.75, 0.25, db=0.021, per_row=3.0))
     free = _run("GuoBoyce", summary(0.07, 0.06), A=0.0)
-    freq = {"peak_frequency": 5.0, "f_r_star_bed": 3.31, "f_rc_star": 5.2}
+    freq = {"peak_frequency": 5.0, "f_r_star_bed": 3.31, "f_rc_star": 5.2,
+            "frequencies": [4.0, 5.0, 6.0], "r2T": [0.3, 0.75, 0.35]}
     text = "\n".join(rep._statements([vib], free, vib, freq, None, None, {}, 1.25))
     assert "→ matches." in text and "does NOT" not in text
     assert "vibrated/free r(2T) = 10.71" in text
     assert "outside" not in text and "short by" not in text
+
+
+def test_highest_r_at_the_end_of_the_sweep_is_no_peak():
+    # a flat r(2T) that happens to be highest at the lowest frequency is not a resonance at 4 Hz
+    vib = _run("GuoBoyce", summary(0.43, 0.57, db=0.006, per_row=1.0, per_frame=0.03))
+    freq = {"peak_frequency": 4.0, "f_r_star_bed": 3.31, "f_rc_star": 5.2,
+            "frequencies": [4.0, 5.0, 6.0], "r2T": [0.455, 0.429, 0.431]}
+    text = "\n".join(rep._statements([vib], None, None, freq, None, None, {}, 1.25))
+    assert "end of the sweep" in text and "Fig. 3A" in text

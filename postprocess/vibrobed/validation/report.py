@@ -847,10 +847,14 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
                      f"bubbling to correlate; vibrated r(2T) = {_f(rv, 1, 3)}), so the ratio cannot be "
                      "formed → does NOT match (the paper's free bed bubbles chaotically).")
     if freq and freq["peak_frequency"] is not None:
-        S.append(f"- Fig. 3A: r(2T) peaks at {freq['peak_frequency']:g} Hz (target within "
-                 f"{PEAK_TOL_HZ:g} Hz of 5 Hz; f_r* Eq. 1 = {_f(freq['f_r_star_bed'])} Hz, f_r,c* = "
-                 f"{_f(freq['f_rc_star'])} Hz) → "
-                 + ("matches." if abs(freq["peak_frequency"] - 5.0) <= PEAK_TOL_HZ else "does NOT match."))
+        fs = [f for f, r in zip(freq["frequencies"], freq["r2T"]) if r is not None]
+        edge = freq["peak_frequency"] in (min(fs), max(fs))     # no maximum inside the sweep
+        near = abs(freq["peak_frequency"] - 5.0) <= PEAK_TOL_HZ
+        S.append(f"- Fig. 3A: r(2T) is highest at {freq['peak_frequency']:g} Hz (target: a peak "
+                 f"within {PEAK_TOL_HZ:g} Hz of 5 Hz; f_r* Eq. 1 = {_f(freq['f_r_star_bed'])} Hz, "
+                 f"f_r,c* = {_f(freq['f_rc_star'])} Hz) → "
+                 + ("does NOT match: that is the end of the sweep, not a peak inside it."
+                    if edge else "matches." if near else "does NOT match."))
     if th_pt:
         S.append(f"- Analytical model: reproduces Table 1's model columns (section 5); at D_b = 20 "
                  f"mm u_b* is {th_pt['parts']['u_b'] * 100:.1f} % and λ_V* "
