@@ -22,7 +22,13 @@ from .foamenv import repo_root
 #: The code paths whose changes can change a report's figures.
 CODE_PATHS = ("applications/solvers", "src", "cases/vibrobed_cases", "postprocess/vibrobed")
 
+#: The code that only writes a report from finished runs (tables, figures, statements): a change
+#: there after the runs is applied by regenerating the report, recorded as ``written=<commit>``.
+WRITER_PATHS = ("postprocess/vibrobed/validation/", "postprocess/vibrobed/stability/table.py",
+                "postprocess/vibrobed/provenance.py")
+
 _MARKER = re.compile(r"<!-- vibrobed-report commit=([0-9a-f]{7,40})(?: [^>]*)? -->")
+_WRITTEN = re.compile(r"<!-- vibrobed-report [^>]*\bwritten=([0-9a-f]{7,40})")
 _BANNER = re.compile(r"^> \*\*Out of date since ([0-9a-f]{7,40})\*\*.*?Figures out of date: (.+)$",
                      re.M)
 
@@ -58,10 +64,13 @@ def oldest_commit(commits: list[str], repo: Path | None = None) -> str:
 
 def provenance_line(repo: Path | None = None, commit: str | None = None) -> str:
     """The marker line a generated report carries: ``commit`` (the runs' oldest commit; default
-    HEAD) and a note of uncommitted code in the tree now."""
+    HEAD), ``written`` (HEAD, whose report-writing code made the tables and figures) and a note
+    of uncommitted code in the tree now."""
     dirty = uncommitted_code(repo)
     note = f" uncommitted={len(dirty)}" if dirty else ""
-    return f"<!-- vibrobed-report commit={commit or head_commit(repo)}{note} -->"
+    head = head_commit(repo)
+    written = f" written={head}" if commit and commit != head else ""
+    return f"<!-- vibrobed-report commit={commit or head}{written}{note} -->"
 
 
 def out_of_date_banner(commit: str, figures: str, reason: str) -> str:
@@ -104,5 +113,10 @@ def report_state(path: Path, repo: Path | None = None) -> ReportState:
     banner = _BANNER.search(head)
     commit = marker.group(1) if marker else None
     changed = code_changed_since(commit, repo) if commit else []
+    written = _WRITTEN.search(text)
+    if written and changed:
+        # writer code changed after the runs but before the report was written: applied
+        later = set(code_changed_since(written.group(1), repo))
+        changed = [f for f in changed if f in later or not f.startswith(WRITER_PATHS)]
     return ReportState(Path(path), commit, changed, banner.group(1) if banner else None,
                        banner.group(2) if banner else None)

@@ -109,3 +109,34 @@ def test_a_report_of_runs_from_several_commits_names_the_oldest(tmp_path):
     report.write_text("# R\n" + provenance.provenance_line(
         repo, commit=provenance.oldest_commit(commits[::2], repo)) + "\n")
     assert provenance.report_state(report, repo).changed == ["src/model.C"]
+
+
+def test_writer_changes_before_the_report_was_written_are_applied(tmp_path):
+    """Runs at c0; the report writer changes in c1; the report written at c1 is current. A solver
+    change, or a writer change after the report was written, still makes it stale."""
+    repo = tmp_path / "repo"
+    writer = repo / "postprocess" / "vibrobed" / "validation"
+    writer.mkdir(parents=True)
+    (repo / "src").mkdir()
+    _git(repo, "init", "-q")
+    (writer / "report.py").write_text("a\n")
+    (repo / "src" / "model.C").write_text("a\n")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "runs")
+    runs = _git(repo, "rev-parse", "HEAD")
+    (writer / "report.py").write_text("b\n")
+    _git(repo, "commit", "-qam", "writer")
+    report = repo / "r.md"
+    report.write_text("# R\n" + provenance.provenance_line(repo, commit=runs) + "\n")
+    assert "written=" in report.read_text()
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "report")
+    assert provenance.report_state(report, repo).current
+    (writer / "report.py").write_text("c\n")              # the writer changes again
+    _git(repo, "commit", "-qam", "writer 2")
+    assert not provenance.report_state(report, repo).current
+    _git(repo, "revert", "--no-edit", "HEAD")
+    assert provenance.report_state(report, repo).current
+    (repo / "src" / "model.C").write_text("b\n")          # what the runs computed changes
+    _git(repo, "commit", "-qam", "model")
+    assert provenance.report_state(report, repo).changed == ["src/model.C"]
