@@ -520,7 +520,9 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
             f"Machine: {mach['nproc']} cores, {mach['cpu_model']}, load average at report time "
             f"{', '.join(f'{x:.1f}' for x in mach['load_average'])} (shared with other sessions: "
             "wall times are inflated and vary). "
-            f"Commit `{mach['commit']}` ({mach['dirty_files']} uncommitted files in the tree). "
+            f"Commit `{mach['commit']}` ("
+            + ("clean tree" if not mach["dirty_files"]
+               else f"{mach['dirty_files']} uncommitted files in the tree") + "). "
             f"Date {mach['date']}.", "",
             f"Structure criterion (docs/physics.md, structure measure): **rows** when "
             f"r(2T) − r(T) ≥ {ROWS_DR} *and* "
