@@ -191,7 +191,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("path", help="sweep output folder (or a case folder)")
     p.set_defaults(handler=cmd_status)
 
-    p = sub.add_parser("umf", help="measure Umf in the solver (narrow column, velocity ladder)")
+    p = sub.add_parser("umf", help="measure Umf in the solver (narrow column, velocity ladder; "
+                       "two-fluid or CFD-DEM, from case.solver)")
     p.add_argument("params", help="parameter file (TOML)")
     _add_set_argument(p)
     p.add_argument("--velocities", metavar="LIST", help="U/Umf of the parameter file, "

@@ -1,8 +1,9 @@
 """vibroBed: measure the minimum fluidization velocity Umf in the solver itself.
 
 ``vibrobed-case umf params.toml`` turns a parameter file into a narrow 2D
-column of the same bed (particles, gas, h0, alpha_init, friction model and
-cell size; no vibration, no inlet oscillation), runs the two-fluid solver at
+column of the same bed (particles, gas, h0, alpha_init, friction model or
+[dem] parcels, and cell size; no vibration, no inlet oscillation), runs the
+case's solver (two-fluid or CFD-DEM, from case.solver) at
 a ladder of superficial velocities (independent runs, each from the initial
 packing alpha_init: an ascending set, not the experiment's descending
 defluidization sweep), time-averages the bedMonitor pressure drop over the
@@ -202,9 +203,7 @@ def column(params_path: str | Path, overrides: list[str] | None = None, cells_wi
         set_dotted(raw, *parse_override(item))
     base = from_raw(raw, [], str(params_path))
     v, r = base.values, base.resolved
-    if v["case"]["solver"] != "tfm":
-        raise UmfError(f"case.solver = '{v['case']['solver']}': vibrobed-case umf runs the "
-                       "two-fluid column only (case.solver = 'tfm')")
+    dem = v["case"]["solver"] == "cfd-dem"
     cell = r["cell_size"]
     h0 = v["bed"]["h0"]
     ny = math.ceil(round(h0 * (1.0 + freeboard) / cell, 6))
@@ -222,6 +221,10 @@ def column(params_path: str | Path, overrides: list[str] | None = None, cells_wi
         "time.frames_per_period": 1,
         "run.ranks": 1, "run.bed_monitor": True, "run.analyse": False,
     }
+    if dem:
+        # the parcels settle (dem.settling_time) and the gas flows through them from the
+        # start; no particle dumps: the column needs the pressure drop only
+        sets["dem.dumps_per_period"] = 0
     for k, val in sets.items():
         set_dotted(col, k, val)
     p, gas = v["particles"], v["gas"]
@@ -286,21 +289,24 @@ def _column_files(params: Params) -> dict[str, str]:
     return files
 
 
-def final_alpha(case: Path) -> np.ndarray:
-    """alpha.particles (internal field) of the latest time directory."""
+def final_alpha(case: Path, gas_fraction: bool = False) -> np.ndarray:
+    """Solids fraction (internal field) of the latest time directory: alpha.particles, or
+    1 - voidfraction for a CFD-DEM case (``gas_fraction``)."""
+    name = "voidfraction" if gas_fraction else "alpha.particles"
     times = []
     for d in case.iterdir():
         try:
             times.append((float(d.name), d))
         except ValueError:
             continue
-    times = [td for td in times if td[0] > 0 and (td[1] / "alpha.particles").exists()]
+    times = [td for td in times if td[0] > 0 and (td[1] / name).exists()]
     if not times:
-        raise UmfError(f"{case}: no time directory with alpha.particles")
+        raise UmfError(f"{case}: no time directory with {name}")
     try:
-        return read_internal_field(max(times)[1] / "alpha.particles")
+        field = read_internal_field(max(times)[1] / name)
     except VibrobedError as err:
         raise UmfError(str(err)) from None
+    return 1.0 - field if gas_fraction else field
 
 
 def is_finished(run: UmfRun) -> bool:
@@ -309,6 +315,12 @@ def is_finished(run: UmfRun) -> bool:
         return marker.get("digest") == run.digest and (run.path / RESULT).exists()
     except (OSError, ValueError):
         return False
+
+
+def application(params: Params) -> str:
+    """The solver the column runs: vibratedCfdDemFoam for a CFD-DEM case, else run.application."""
+    v = params.values
+    return "vibratedCfdDemFoam" if v["case"]["solver"] == "cfd-dem" else v["run"]["application"]
 
 
 def check_solver(application: str) -> None:
@@ -334,19 +346,30 @@ def summarise(run: UmfRun, average: float) -> dict[str, Any]:
     t_end = float(t[-1])
     sel = t >= t_end * (1.0 - average)
     v = run.params.values
-    area = v["bed"]["width"] * v["bed"]["thickness"]
+    # the mesh depth: the parcel slab of a CFD-DEM case, bed.thickness of a two-fluid one
+    area = v["bed"]["width"] * run.params.resolved.get("thickness", v["bed"]["thickness"])
     rho_g, rho_p = v["gas"]["rho_g"], v["particles"]["rho_p"]
     # dp between inlet and outlet holds the gas column rho_g g H too: take it off, the
     # rest is carried by the solids, (rho_p - rho_g)/rho_p Ms g / A once fluidized
     gas_head = rho_g * theory.GRAVITY * v["bed"]["height"]
     ms0 = float(d["Ms"][0])
     dp = d["dp"][sel] - gas_head
-    alpha = final_alpha(run.path)
+    dem = v["case"]["solver"] == "cfd-dem"
+    alpha = final_alpha(run.path, gas_fraction=dem)
     dense = alpha[alpha > 0.5 * v["particles"]["alpha_init"]]
+    weight = (1.0 - rho_g / rho_p) * ms0 * theory.GRAVITY / area
+    below_tap = 0.0
+    if dem:
+        # the CFD-DEM distributor is a zeroGradient pressure patch: its value is that of the
+        # first row of cell centres, so dp is measured at a tap half a cell above the
+        # distributor and is compared with the weight of the solids above that tap
+        row = alpha[: run.params.resolved["cells"][0]]
+        below_tap = (rho_p - rho_g) * theory.GRAVITY * float(row.mean()) \
+            * 0.5 * run.params.resolved["cell_size"]
     return {"U": run.U, "dp": float(dp.mean()), "dp_std": float(dp.std()),
             "alpha_bed": float(np.median(dense)) if dense.size else float("nan"),
             "height": float(d["hThreshold"][sel].mean()),
-            "weight": (1.0 - rho_g / rho_p) * ms0 * theory.GRAVITY / area,
+            "weight": weight - below_tap, "weight_below_tap": below_tap,
             "mass_initial": ms0, "mass_final": float(d["Ms"][-1]),
             "t_end": t_end, "t_average_from": float(t[sel][0]), "samples": int(sel.sum())}
 
@@ -363,7 +386,7 @@ def run_all(runs: list[UmfRun], jobs: int = 1, nice: int = 10, average: float = 
     say(f"umf: {total} velocities, {total - len(todo)} finished earlier, {len(todo)} to run, "
         f"{jobs} at a time")
     if todo:
-        check_solver(runs[0].params.values["run"]["application"])
+        check_solver(application(runs[0].params))
     lock = threading.Lock()
     done = [total - len(todo)]
 
@@ -371,17 +394,18 @@ def run_all(runs: list[UmfRun], jobs: int = 1, nice: int = 10, average: float = 
         run.path.mkdir(parents=True, exist_ok=True)
         (run.path / MARKER).unlink(missing_ok=True)
         (run.path / RESULT).unlink(missing_ok=True)
-        _write(run)
-        # a rerun starts clean: no fields, output or logs of an earlier attempt
+        # a rerun starts clean: no fields, output or logs of an earlier attempt (before the
+        # case is written: a CFD-DEM case's initial fields are its 0/ directory)
         for old in run.path.iterdir():
             if old.is_dir() and (_is_time(old.name) or old.name.startswith("processor")
-                                 or old.name == "postProcessing"):
+                                 or old.name in ("postProcessing", "post", "restart")):
                 shutil.rmtree(old, ignore_errors=True)
         for old in run.path.glob("log.*"):
             old.unlink()
+        _write(run)
         log = run.path / "log.Allrun"
         rc, run.seconds = run_command(run.path, "./Allrun", nice, log)
-        solver_log = run.path / f"log.{run.params.values['run']['application']}"
+        solver_log = run.path / f"log.{application(run.params)}"
         if rc != 0 or _failed_logs(run.path):
             bad = solver_log if solver_log.exists() else log
             run.status = f"failed (exit {rc}), see {bad}"
@@ -534,7 +558,7 @@ def measure(params_path: str | Path, overrides: list[str] | None = None,
     umf_ergun_packed = theory.ergun_umf(pv["d_p"], pv["rho_p"], gv["rho_g"], gv["mu_g"],
                                          1.0 - alpha_packed,
                                          col.base.values["flow"]["sphericity"])
-    app = runs[0].params.values["run"]["application"]
+    app = application(runs[0].params)
     date = datetime.date.today().isoformat()
     line = f"Umf = {fit.umf:.4g}  # measured in {app}, {date}, {len(runs)} runs"
     summary = {

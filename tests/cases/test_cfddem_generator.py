@@ -62,7 +62,13 @@ def test_dem_case_has_dem_files_and_no_tfm_files():
     assert "0.orig/alpha.particles" in tfm and "constant/phaseProperties" in tfm
     cd = f["system/controlDict"]
     assert entry(cd, "application") == "vibratedCfdDemFoam"
-    assert "bedMonitor" not in cd and "libvibroBedFrictionalStressModels" not in cd
+    assert "libvibroBedFrictionalStressModels" not in cd
+    # the bed monitor reads the solids fraction as 1 - voidfraction and the kinematic p
+    mon = cd[cd.index("    bedMonitor\n"):]
+    assert entry(mon, "alpha") == "voidfraction" and entry(mon, "alphaIsGasFraction") == "true"
+    assert float(entry(mon, "rhoInf")) == pytest.approx(1.2)
+    assert float(entry(mon, "rhoValue")) == pytest.approx(2500.0)
+    assert "bedMonitor" not in case_files(dem("run.bed_monitor=false"))["system/controlDict"]
     vtk = cd[cd.index("vtkWrite\n"):]
     assert entry(vtk, "fields") == "(voidfraction)"
     assert float(entry(vtk, "writeInterval")) == pytest.approx(0.2 / 20)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import re
 import subprocess
 from pathlib import Path
 
@@ -19,11 +20,12 @@ import pytest
 
 from vibrobed import theory
 from vibrobed_cases import load
-from vibrobed_cases.umf import (DEFAULT_LADDER, UmfError, column, fit_umf, make_runs,
-                                parse_velocities, _column_files)
+from vibrobed_cases.umf import (DEFAULT_LADDER, UmfError, application, column, fit_umf,
+                                make_runs, parse_velocities, _column_files)
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "cases" / "examples" / "vibratedBed.toml"
+DEM_EXAMPLE = REPO / "cases" / "examples" / "vibratedBedCfdDem.toml"
 TUTORIAL = REPO / "tutorials" / "vibratedTwoPhaseEulerFoam" / "vibratedBed2D" / "params.toml"
 
 D_P, RHO_P, RHO_G, MU_G = 238e-6, 2500.0, 1.2, 1.8e-5
@@ -139,6 +141,28 @@ def test_column_is_the_same_bed_narrow_and_still(tmp_path):
         theory.ergun_umf(p["d_p"], p["rho_p"], 1.2, 1.8e-5, 1 - p["alpha_init"]))
     h0 = base.values["bed"]["h0"]
     assert col.weight == pytest.approx((p["rho_p"] - 1.2) * p["alpha_init"] * theory.GRAVITY * h0)
+
+
+def test_cfddem_column_keeps_the_parcels_and_reads_the_void_fraction(tmp_path):
+    base = load(DEM_EXAMPLE)
+    col = column(DEM_EXAMPLE, [], cells_wide=8, duration=0.5)
+    runs = make_runs(col, [0.05, 0.1], tmp_path)
+    v, r = runs[0].params.values, runs[0].params.resolved
+    assert v["case"]["solver"] == "cfd-dem" and application(runs[0].params) == "vibratedCfdDemFoam"
+    # the same parcels (size, contacts, drag) in a narrower slab of the same depth and h0
+    for key in ("coarse_graining", "youngs_modulus", "friction", "drag", "void_fraction"):
+        assert v["dem"][key] == base.values["dem"][key], key
+    assert v["dem"]["dumps_per_period"] == 0
+    assert v["bed"]["h0"] == base.values["bed"]["h0"] and r["cells"][0] == 8
+    assert r["thickness"] == pytest.approx(base.resolved["thickness"])
+    assert r["dem"]["n_parcels"] < base.resolved["dem"]["n_parcels"]
+    assert r["frameMotion"] == "none" and v["run"]["ranks"] == 1
+    files = _column_files(runs[0].params)
+    cd = files["system/controlDict"]
+    assert "vtkWrite" not in cd and "writeFormat     ascii;" in cd
+    mon = cd[cd.index("bedMonitor\n"):]
+    assert "alphaIsGasFraction  true;" in mon and "voidfraction" in mon
+    assert re.search(r"^particleDumpInterval\s+0;", files["constant/couplingProperties"], re.M)
 
 
 def test_voidage_mf_default_is_the_initial_packing():

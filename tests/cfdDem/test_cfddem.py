@@ -53,6 +53,36 @@ def test_packed_bed_gives_ergun_pressure_drop(cfddem_run, model):
     assert u[4] == pytest.approx(0.4 / EPS_LATTICE, rel=1e-3)
 
 
+def test_particles_on_the_distributor_feel_the_full_pressure_gradient(cfddem_run):
+    """The fixed bed of test_packed_bed... lying on the inlet (no gas cell below it).
+
+    Every parcel of the uniform bed has the same drag and the same pressure
+    gradient, so the fluid force on the row on the distributor equals the
+    interior rows'.  The inlet is a zeroGradient pressure patch: its Gauss
+    gradient alone is half the bed's in that row, which the coupling corrects.
+    """
+    dump = ("dump dforce all custom 20 ${vibroBed_case}/forces_*.txt id y fy\n"
+            "dump_modify dforce sort id\n")
+    case, _ = cfddem_run(packed_bed(floor=0.0, size=(8.4e-3, 29.4e-3, 8.4e-3),
+                                    cells=(4, 14, 4), probes=[], extra_liggghts=dump))
+    last = max(case.glob("forces_*.txt"), key=lambda p: int(p.stem.split("_")[1]))
+    lines = last.read_text().splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS")) + 1
+    rows = np.array([[float(v) for v in ln.split()] for ln in lines[start:] if ln.strip()])
+    # LIGGGHTS' f holds gravity too (fix gravity, rho_p V g): take it off
+    volume = math.pi / 6 * 1e-9
+    y, fy = rows[:, 1], rows[:, 2] + 2500.0 * volume * G
+    layer = np.rint((y - 0.525e-3) / 1.05e-3).astype(int)
+    per_layer = np.array([fy[layer == k].mean() for k in range(16)])
+    # two layers per cell; the bed's top cell has its upper face in the gas
+    interior = per_layer[2:14].mean()
+    assert np.allclose(per_layer[2:14], interior, rtol=0.01), per_layer
+    assert per_layer[:2].mean() == pytest.approx(interior, rel=0.02), per_layer
+    # the force is drag plus the pressure-gradient force of the Ergun gradient
+    grad = ergun_gradient(EPS_LATTICE, 0.4, 1e-3) + RHO_G * G
+    assert interior > volume * grad
+
+
 @pytest.mark.slow
 def test_fluidized_bed_carries_its_weight(cfddem_run):
     case, _ = cfddem_run(CfdDemCase(

@@ -8,6 +8,7 @@
 #include "OSspecific.H"
 #include "mathematicalConstants.H"
 #include "zeroGradientFvPatchFields.H"
+#include "wallFvPatch.H"
 #include "Switch.H"
 #include "coeffRange.H"
 
@@ -421,7 +422,33 @@ void Foam::cfdDemCoupling::computeForces
 {
     timers_.start("forces");
     // p is kinematic (p/rho_g)
-    const volVectorField gradp(rhoG_*fvc::grad(p));
+    volVectorField gradp(rhoG_*fvc::grad(p));
+
+    // The cells on the distributor (a zeroGradient pressure patch the gas enters
+    // through a fixed velocity; not a wall): Gauss takes the patch value equal to
+    // the cell value there, which halves the gradient normal to the patch.  The
+    // one-sided difference to the next cell is twice that component; without it
+    // the particles lying on the distributor lose half their pressure-gradient
+    // force and rest on the floor.
+    forAll(p.boundaryField(), patchi)
+    {
+        const fvPatchScalarField& pp = p.boundaryField()[patchi];
+        if
+        (
+            isA<zeroGradientFvPatchScalarField>(pp)
+         && U.boundaryField()[patchi].fixesValue()
+         && !isA<wallFvPatch>(pp.patch())
+        )
+        {
+            const labelUList& cells = pp.patch().faceCells();
+            const vectorField nf(pp.patch().nf());
+            forAll(cells, facei)
+            {
+                vector& g = gradp[cells[facei]];
+                g += nf[facei]*(nf[facei] & g);
+            }
+        }
+    }
 
     F_.setSize(parts_.size());
     F_ = Zero;

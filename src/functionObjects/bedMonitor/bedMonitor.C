@@ -41,6 +41,8 @@ Foam::functionObjects::bedMonitor::bedMonitor
     alphaName_(),
     rhoName_(),
     rhoValue_(-1),
+    alphaIsGasFraction_(false),
+    rhoInf_(1),
     alphaBed_(0.55),
     alphaThreshold_(0.275),
     direction_(0, 1, 0)
@@ -76,6 +78,15 @@ bool Foam::functionObjects::bedMonitor::read(const dictionary& dict)
 
     pName_ = dict.getOrDefault<word>("p", "p");
     alphaName_ = dict.get<word>("alpha");
+    alphaIsGasFraction_ = dict.getOrDefault<bool>("alphaIsGasFraction", false);
+
+    rhoInf_ = 1;
+    if (dict.readIfPresent("rhoInf", rhoInf_) && rhoInf_ <= 0)
+    {
+        FatalIOErrorInFunction(dict)
+            << "Entry rhoInf must be > 0, got " << rhoInf_
+            << exit(FatalIOError);
+    }
 
     rhoValue_ = -1;
     rhoName_.clear();
@@ -87,6 +98,12 @@ bool Foam::functionObjects::bedMonitor::read(const dictionary& dict)
                 << "Entry rhoValue must be > 0, got " << rhoValue_
                 << exit(FatalIOError);
         }
+    }
+    else if (alphaIsGasFraction_)
+    {
+        FatalIOErrorInFunction(dict)
+            << "Entry rhoValue (the particle density) is required with"
+            << " alphaIsGasFraction true" << exit(FatalIOError);
     }
     else
     {
@@ -158,6 +175,8 @@ void Foam::functionObjects::bedMonitor::writeFileHeader(Ostream& os)
     );
     writeHeaderValue(os, "topPatch", mesh_.boundaryMesh()[topPatchi_].name());
     writeHeaderValue(os, "alpha", alphaName_);
+    writeHeaderValue(os, "alphaIsGasFraction", Switch(alphaIsGasFraction_));
+    writeHeaderValue(os, "rhoInf", rhoInf_);
     writeHeaderValue(os, "alphaBed", alphaBed_);
     writeHeaderValue(os, "alphaThreshold", alphaThreshold_);
     writeHeaderValue(os, "direction", direction_);
@@ -182,7 +201,7 @@ Foam::scalar Foam::functionObjects::bedMonitor::patchAverage
     const volScalarField& f = lookupObject<volScalarField>(fieldName);
     const scalarField& magSf = mesh_.magSf().boundaryField()[patchi];
     const scalar area = gSum(magSf);
-    return gSum(magSf*f.boundaryField()[patchi])/max(area, VSMALL);
+    return rhoInf_*gSum(magSf*f.boundaryField()[patchi])/max(area, VSMALL);
 }
 
 
@@ -194,13 +213,19 @@ bool Foam::functionObjects::bedMonitor::execute()
 
 bool Foam::functionObjects::bedMonitor::write()
 {
-    const volScalarField& alpha = lookupObject<volScalarField>(alphaName_);
+    const volScalarField& alphaField = lookupObject<volScalarField>(alphaName_);
+    const scalarField alpha
+    (
+        alphaIsGasFraction_
+      ? scalarField(1 - alphaField.primitiveField())
+      : scalarField(alphaField.primitiveField())
+    );
     const scalarField& V = mesh_.V();
 
     const scalar pBottom = patchAverage(bottomPatchi_, pName_);
     const scalar pTop = patchAverage(topPatchi_, pName_);
 
-    const scalar Vs = gSum(alpha.primitiveField()*V);
+    const scalar Vs = gSum(alpha*V);
 
     scalar Ms;
     if (rhoValue_ > 0)
@@ -210,7 +235,7 @@ bool Foam::functionObjects::bedMonitor::write()
     else
     {
         const volScalarField& rho = lookupObject<volScalarField>(rhoName_);
-        Ms = gSum(rho.primitiveField()*alpha.primitiveField()*V);
+        Ms = gSum(rho.primitiveField()*alpha*V);
     }
 
     // Bottom patch: area and mean position along the direction

@@ -11,6 +11,7 @@ Description
     postProcessing/<name>/<startTime>/bedMonitor.dat with
 
       p_bottom, p_top  area-weighted mean of p over the two patches [Pa]
+                       (a kinematic p/rho times rhoInf)
       dp               p_bottom - p_top [Pa]
       Vs               solids volume    int alpha_s dV [m^3]
       Ms               solids mass      int rho_s alpha_s dV [kg]
@@ -23,6 +24,10 @@ Description
     from the area-weighted mean position of the bottom patch.  A_bottom is
     the area of the bottom patch (for 2-D meshes it includes the depth, as
     the cell volumes do).
+
+    For a CFD-DEM solver whose only phase-fraction field is the gas (void)
+    fraction and whose pressure is kinematic, set alphaIsGasFraction and
+    rhoInf: the solids fraction is then 1 - alpha.
 
 Usage
     \verbatim
@@ -41,6 +46,22 @@ Usage
         direction       (0 1 0);                // optional, default -g/|g|
         writeControl    timeStep;
         writeInterval   1;
+    }
+    \endverbatim
+    CFD-DEM (vibratedCfdDemFoam: voidfraction, kinematic p):
+    \verbatim
+    bed
+    {
+        type                bedMonitor;
+        libs                (vibroBedFunctionObjects);
+        bottomPatch         inlet;
+        topPatch            outlet;
+        alpha               voidfraction;
+        alphaIsGasFraction  true;       // solids fraction = 1 - alpha
+        rhoInf              1.2;        // p is p/rho_gas [m^2/s^2]
+        rhoValue            2500;       // particle density [kg/m^3]
+        alphaBed            0.58;
+        direction           (0 1 0);
     }
     \endverbatim
     If neither rho nor rhoValue is given, the field thermo:rho.<phase> is
@@ -76,6 +97,8 @@ class bedMonitor
         word alphaName_;
         word rhoName_;
         scalar rhoValue_;
+        bool alphaIsGasFraction_;
+        scalar rhoInf_;
         scalar alphaBed_;
         scalar alphaThreshold_;
         vector direction_;
