@@ -222,14 +222,15 @@ def test_cfddem_tutorial_regenerates_without_difference():
             if path.is_file():
                 assert path.relative_to(TUTORIAL).as_posix() in files, f"stray file {path}"
     # the scene of the hand-made tutorial it replaces: 3444 parcels of 0.952 mm, 1e-5 s DEM
-    # steps, 50 per CFD step, 5 Hz, 8 mm from 0.1 s, frames every T/8; U = 1.39 x the Ergun
-    # Umf at the bed's voidage (the Gidaspow drag's own Umf), not 1.39 x Wen-Yu
+    # steps, 50 per CFD step, 5 Hz, 8 mm from 0.1 s, frames every T/8; U = 1.39 x the Umf
+    # measured for these parcels in vibratedCfdDemFoam (vibrobed-case umf), not a correlation
     r, d = params.resolved, params.resolved["dem"]
     assert d["n_parcels"] == 3444 and d["d_parcel"] == pytest.approx(0.952e-3)
     assert d["dt"] == pytest.approx(1e-5, rel=1e-12) and d["cfd_dt"] == pytest.approx(5e-4)
     assert r["frame_interval"] == pytest.approx(0.025) and r["period"] == pytest.approx(0.2)
     assert r["Gamma"] == pytest.approx(0.805, abs=1e-3) and r["cells"] == [10, 20, 1]
-    assert r["Umf"] == pytest.approx(0.0644, abs=1e-4) and r["U_Umf"] == 1.39
+    assert r["Umf"] == pytest.approx(0.1026) and r["Umf_source"] == "measured value"
+    assert r["U_Umf"] == 1.39
 
 
 def test_the_four_fig4b_cases_as_cfd_dem():

@@ -224,6 +224,36 @@ def test_umf_measured_in_the_solver_agrees_with_ergun(tmp_path, foam_env):
     assert json.loads((out / "umf.json").read_text())["Umf"] == summary["Umf"]
 
 
+@pytest.mark.foam
+@pytest.mark.slow
+def test_umf_of_a_cfddem_column_is_measured_in_vibratedCfdDemFoam(tmp_path, foam_env):
+    """Four serial runs of the CFD-DEM example's parcels in an 8-cell column, 0.5 s each.
+
+    The coarse-grained parcels settle looser than alpha_init (about 0.55), so the
+    column's Umf lies above Ergun at 1 - alpha_init; its packed branch is linear in U
+    (Darcy regime) and within 25 % of Ergun at the packing the runs have (the
+    Gidaspow drag of the parcels is Ergun's; the rest is the looser packing at
+    the side walls, where the gas bypasses the bed).
+    """
+    out = tmp_path / "umf"
+    cmd = ["nice", "-n", "10", "vibrobed-case", "umf", str(DEM_EXAMPLE), "--cells-wide", "8",
+           "--duration", "0.5", "--velocities", "0.03,0.06,0.14,0.18 m/s", "-o", str(out)]
+    proc = subprocess.run(cmd, env=foam_env, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    s = json.loads((out / "umf.json").read_text())
+    assert s["application"] == "vibratedCfdDemFoam"
+    assert s["line"].startswith(f"Umf = {s['Umf']:.4g}  # measured in vibratedCfdDemFoam")
+    assert s["packed_runs"] == pytest.approx([0.03, 0.06])
+    assert 0.5 < s["alpha_packed"] < 0.58
+    assert s["Umf"] > s["Umf_ergun_alpha_init"]
+    assert s["Umf_plateau"] == pytest.approx(s["Umf_ergun_packed"], rel=0.25), s
+    slow, fast = (r for r in s["data"][:2])
+    assert fast["dp"] / slow["dp"] == pytest.approx(2.0, rel=0.1)
+    # the pressure tap is the first row of cell centres: the weight below it is taken off
+    assert all(0 < r["weight_below_tap"] < 0.2 * (r["weight"] + r["weight_below_tap"])
+               for r in s["data"])
+
+
 def test_missing_solver_is_a_clear_error(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("PATH", "/usr/bin:/bin")
     from vibrobed_cases.cli import main
