@@ -41,6 +41,7 @@ from vibrobed.errors import VibrobedError
 from vibrobed.readers import read_bed_monitor as _read_bed_monitor, read_internal_field
 
 from . import generator
+from .dem import is_dem
 from .params import Params, from_raw, parse_override, read_toml, set_dotted
 from .sweep import MARKER, _failed_logs, run_command
 
@@ -203,7 +204,7 @@ def column(params_path: str | Path, overrides: list[str] | None = None, cells_wi
         set_dotted(raw, *parse_override(item))
     base = from_raw(raw, [], str(params_path))
     v, r = base.values, base.resolved
-    dem = v["case"]["solver"] == "cfd-dem"
+    dem = is_dem(v)
     cell = r["cell_size"]
     h0 = v["bed"]["h0"]
     ny = math.ceil(round(h0 * (1.0 + freeboard) / cell, 6))
@@ -320,7 +321,7 @@ def is_finished(run: UmfRun) -> bool:
 def application(params: Params) -> str:
     """The solver the column runs: vibratedCfdDemFoam for a CFD-DEM case, else run.application."""
     v = params.values
-    return "vibratedCfdDemFoam" if v["case"]["solver"] == "cfd-dem" else v["run"]["application"]
+    return "vibratedCfdDemFoam" if is_dem(v) else v["run"]["application"]
 
 
 def check_solver(application: str) -> None:
@@ -354,7 +355,7 @@ def summarise(run: UmfRun, average: float) -> dict[str, Any]:
     gas_head = rho_g * theory.GRAVITY * v["bed"]["height"]
     ms0 = float(d["Ms"][0])
     dp = d["dp"][sel] - gas_head
-    dem = v["case"]["solver"] == "cfd-dem"
+    dem = is_dem(v)
     alpha = final_alpha(run.path, gas_fraction=dem)
     dense = alpha[alpha > 0.5 * v["particles"]["alpha_init"]]
     weight = (1.0 - rho_g / rho_p) * ms0 * theory.GRAVITY / area
