@@ -66,9 +66,7 @@ def test_particles_on_the_distributor_feel_the_full_pressure_gradient(cfddem_run
     case, _ = cfddem_run(packed_bed(floor=0.0, size=(8.4e-3, 29.4e-3, 8.4e-3),
                                     cells=(4, 14, 4), probes=[], extra_liggghts=dump))
     last = max(case.glob("forces_*.txt"), key=lambda p: int(p.stem.split("_")[1]))
-    lines = last.read_text().splitlines()
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS")) + 1
-    rows = np.array([[float(v) for v in ln.split()] for ln in lines[start:] if ln.strip()])
+    rows = read_text_dump(last)        # columns id y fy
     # LIGGGHTS' f holds gravity too (fix gravity, rho_p V g): take it off
     volume = math.pi / 6 * 1e-9
     y, fy = rows[:, 1], rows[:, 2] + 2500.0 * volume * G
