@@ -1,8 +1,9 @@
 """vibroBed: the predicted CPU time of ``vibrobed-case check`` against a measured run.
 
-The prediction's coefficients come from the tutorial at 4 mm (1 period, 1 rank); here the
-tutorial runs at 6 mm for 2 periods on 1 rank (about 10 s CPU) and its solver CPU time
-(ExecutionTime) must be within a factor 1.5 of the prediction.
+The prediction's coefficients come from the tutorial at 4 mm (1 period, 1 rank). That run is
+repeated here to measure this machine's speed against the fit's; then the tutorial runs at 6 mm
+for 2 periods on 1 rank (about 10 s CPU), and its solver CPU time (ExecutionTime) must be within
+a factor 1.5 of the prediction scaled by that speed.
 
 License: GPL-3.0-or-later
 """
@@ -64,17 +65,34 @@ def test_time_limit_warning():
     assert slurm.time_limit_seconds("10:30") == 630
 
 
-@pytest.mark.foam
-def test_prediction_within_a_factor_of_1_5(run_foam, tmp_path):
-    sets = ["run.ranks=1", "run.analyse=false", 'mesh.cell_size="6 mm"', "time.end_periods=2"]
-    case = tmp_path / "bed6mm"
+def _solver_cpu(run_foam, tmp_path, name, sets):
+    """Solver CPU time (last ExecutionTime) and time steps of the tutorial run with ``sets``."""
+    case = tmp_path / name
     run_foam(["vibrobed-case", "new", str(TUTORIAL), "-o", str(case), "-q",
               *[a for s in sets for a in ("--set", s)]], cwd=tmp_path)
     run_foam("nice -n 10 ./Allrun", cwd=case, timeout=600)
     log = (case / "log.vibratedTwoPhaseEulerFoam").read_text()
-    cpu = float(re.findall(r"ExecutionTime = (\S+) s", log)[-1])
-    steps = len(re.findall(r"^Time = ", log, re.M))
+    return (float(re.findall(r"ExecutionTime = (\S+) s", log)[-1]),
+            len(re.findall(r"^Time = ", log, re.M)))
+
+
+@pytest.mark.foam
+def test_prediction_within_a_factor_of_1_5(run_foam, tmp_path):
+    # The coefficient c is a CPU time of the machine it was measured on; another machine (or
+    # this 2-vCPU guest on another day) runs 0.8-1.8 times as long. So the fit's own run is
+    # repeated here first, and the prediction is scaled by this machine's speed.
+    fit_sets = ["run.ranks=1", "run.analyse=false", "time.end_periods=1"]
+    fit_cpu, fit_steps = _solver_cpu(run_foam, tmp_path, "fit4mm", fit_sets)
+    fit = cost.predict(load(TUTORIAL, fit_sets))
+    speed = fit_cpu / fit.cpu_seconds
+    sets = ["run.ranks=1", "run.analyse=false", 'mesh.cell_size="6 mm"', "time.end_periods=2"]
+    cpu, steps = _solver_cpu(run_foam, tmp_path, "bed6mm", sets)
     p = cost.predict(load(TUTORIAL, sets))
-    print(f"6 mm, 2 periods, 1 rank: measured {cpu:.2f} s CPU in {steps} steps, predicted "
-          f"{p.cpu_seconds:.2f} s in {p.steps:.0f} steps (ratio {p.cpu_seconds / cpu:.2f})")
-    assert 1 / 1.5 <= p.cpu_seconds / cpu <= 1.5
+    print(f"fit run, 4 mm, 1 period: {fit_cpu:.2f} s CPU in {fit_steps} steps (the fit: "
+          f"{fit.cpu_seconds:.1f} s in {fit.steps:.0f}; this machine x{speed:.2f}); 6 mm, "
+          f"2 periods: {cpu:.2f} s CPU in {steps} steps, predicted {p.cpu_seconds * speed:.2f} s "
+          f"in {p.steps:.0f} steps (ratio {p.cpu_seconds * speed / cpu:.2f})")
+    # the step counts do not depend on the machine
+    assert 1 / 1.1 <= fit.steps / fit_steps <= 1.1
+    assert 1 / 1.5 <= p.steps / steps <= 1.5
+    assert 1 / 1.5 <= p.cpu_seconds * speed / cpu <= 1.5
