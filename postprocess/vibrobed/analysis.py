@@ -24,6 +24,8 @@ License: GPL-3.0-or-later
 
 from __future__ import annotations
 
+from collections import deque
+
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -134,22 +136,30 @@ def choose_window(source: FrameSource, settings: AnalysisSettings, first: FirstP
 
 
 class _SnapshotPicker:
-    """Keeps up to ``count`` frames after spin-up, half a period apart (paper Fig. 2B)."""
+    """The last ``count`` frames of a chain half a period apart after spin-up (paper Fig. 2B).
+
+    The last ones, not the first: the frames right after the spin-up still carry the start-up,
+    and the strip is where a reader looks for the developed pattern.
+    """
 
     def __init__(self, count: int, spacing: float | None, start: float) -> None:
         self.count, self.spacing, self.start = count, spacing, start
-        self.kept: list[tuple[Frame, object]] = []
+        self._kept: deque[tuple[Frame, object]] = deque(maxlen=max(count, 1))
         self._last: float | None = None
 
+    @property
+    def kept(self) -> list[tuple[Frame, object]]:
+        return list(self._kept) if self.count > 0 else []
+
     def wants(self, frame: Frame) -> bool:
-        if len(self.kept) >= self.count or frame.time < self.start:
+        if self.count <= 0 or frame.time < self.start:
             return False
         if self._last is None or self.spacing is None:
             return True
         return frame.time - self._last >= self.spacing * (1 - 1e-6) - 1e-12
 
     def keep(self, frame: Frame, found) -> None:
-        self.kept.append((frame, found))
+        self._kept.append((frame, found))
         self._last = frame.time
 
 
@@ -253,5 +263,6 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         if picker.kept:
             plots.snapshot_strip(picker.kept, output / "snapshots.png", name, window)
             summary["figures"].append("snapshots.png")
+            summary["snapshot_times"] = [frame.time for frame, _ in picker.kept]
     write_json(output / SUMMARY_NAME, summary)
     return summary

@@ -112,6 +112,10 @@ def test_window_lies_between_the_distributor_margin_and_the_lowest_surface_after
     assert summary["bubbles"]["free_surface_height"]["mean"] == pytest.approx(BED.height, abs=pixel)
     assert summary["bubbles"]["D_b"]["mean"] == pytest.approx(0.02, abs=2 * pixel)
     assert (tmp_path / "auto" / "snapshots.png").stat().st_size > 0 and "snapshots.png" in summary["figures"]
+    # The strip shows the developed bed: the last 3 frames of the half-period chain from the spin-up.
+    chain = [t for t in TIMES if t >= SPIN_UP][::PER_PERIOD // 2]
+    assert summary["snapshot_times"] == pytest.approx(chain[-3:])
+    assert TIMES[-1] - summary["snapshot_times"][-1] < BED.period / 2
     # Without the spin-up the transient's collapsed surface sets the window top.
     early = run_analysis(_source(random_centres(GRID, BED, bubbles=8)),
                          AnalysisSettings(frequency=5.0, spin_up=0.0, progress=False, bubbles=False),
