@@ -35,7 +35,7 @@ from . import plots
 from .bubbles import BubbleStatistics, DetectionSettings, TrackingSettings, table1_row
 from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator
 from .errors import VibrobedError
-from .frames import BedWindowSettings, Frame, Window, bed_surface_height, bed_window
+from .frames import BedWindowSettings, Frame, Window, bed_surface_height, bed_window, surface_tilt
 from .report import SUMMARY_NAME, write_csv, write_json
 from .sources import FrameSource
 
@@ -72,6 +72,7 @@ class FirstPass:
 
     times: np.ndarray
     surfaces: np.ndarray  # [m], one per frame read
+    tilts: np.ndarray  # [m] right-half minus left-half surface, one per frame read
     late: np.ndarray  # frames after the spin-up (those the window and the mean are taken over)
     time_mean: np.ndarray  # on the source grid
 
@@ -85,7 +86,7 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
     from tqdm import tqdm
 
     gas_is_bright = not settings.detection.dark_bubbles
-    times, surfaces, late = [], [], []
+    times, surfaces, tilts, late = [], [], [], []
     total_late = total_all = None
     with tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=desc or "surfaces",
               leave=False) as progress:
@@ -95,6 +96,7 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
                 continue
             times.append(frame.time)
             surfaces.append(bed_surface_height(frame, gas_is_bright))
+            tilts.append(surface_tilt(frame, gas_is_bright))
             late.append(frame.time >= settings.spin_up)
             data = frame.data.astype(np.float64)
             total_all = data if total_all is None else total_all + data
@@ -104,7 +106,45 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
         raise VibrobedError("missing frames: no frame was read")
     late_array = np.asarray(late, dtype=bool)
     mean = total_late / late_array.sum() if total_late is not None else total_all / len(times)
-    return FirstPass(np.asarray(times), np.asarray(surfaces), late_array, mean)
+    return FirstPass(np.asarray(times), np.asarray(surfaces), np.asarray(tilts), late_array, mean)
+
+
+#: sloshing: the surface tilt repeats with the opposite sign after one period (its lag-T
+#: correlation at most this) ...
+SLOSHING_MAX_TILT_R1T = -0.5
+#: ... and its rms is at least this fraction of the mean bed height (and at least 2 pixels)
+SLOSHING_MIN_TILT_RMS = 0.05
+
+
+def _lag_correlation(times: np.ndarray, values: np.ndarray, lag: float, tolerance: float) -> tuple[float | None, int]:
+    """Pearson r of values(t) and values(t + lag) over the frames that have a partner."""
+    partner = np.searchsorted(times, times + lag - tolerance)
+    ok = partner < times.size
+    ok[ok] = np.abs(times[partner[ok]] - (times[ok] + lag)) <= tolerance
+    a, b = values[ok], values[partner[ok]]
+    if a.size < 3 or a.std() == 0 or b.std() == 0:
+        return None, int(a.size)
+    return float(np.corrcoef(a, b)[0, 1]), int(a.size)
+
+
+def surface_tilt_summary(first: FirstPass, period: float | None, pixel_size: float) -> dict:
+    """Sloshing diagnostic of the frames after the spin-up: rms of the surface tilt (right half
+    minus left half), its correlation one and two periods on, and whether the bed sloshes at f/2."""
+    used = first.used
+    times, tilts, surfaces = first.times[used], first.tilts[used], first.surfaces[used]
+    rms = float(np.sqrt(np.mean((tilts - tilts.mean()) ** 2))) if tilts.size else None
+    out: dict = {"rms": rms, "mean": float(tilts.mean()) if tilts.size else None,
+                 "frames": int(tilts.size), "r": {}, "sloshing": False}
+    if period is None or rms is None:
+        return out
+    tolerance = 1e-3 * period
+    for name, lag in (("1T", period), ("2T", 2 * period)):
+        r, pairs = _lag_correlation(times, tilts, lag, tolerance)
+        out["r"][name] = {"mean": r, "pairs": pairs}
+    r1 = out["r"]["1T"]["mean"]
+    big = rms >= max(2 * pixel_size, SLOSHING_MIN_TILT_RMS * float(np.mean(surfaces)))
+    out["sloshing"] = bool(big and r1 is not None and r1 <= SLOSHING_MAX_TILT_R1T)
+    return out
 
 
 def window_mode(source: FrameSource, settings: AnalysisSettings) -> str:
@@ -229,8 +269,10 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     }
     if first is not None:
         write_csv(output / "bed_surface.csv",
-                  [{"t": t, "surface": h, "after_spin_up": int(late)}
-                   for t, h, late in zip(first.times.tolist(), first.surfaces.tolist(), first.late.tolist())])
+                  [{"t": t, "surface": h, "tilt": d, "after_spin_up": int(late)}
+                   for t, h, d, late in zip(first.times.tolist(), first.surfaces.tolist(), first.tilts.tolist(),
+                                            first.late.tolist())])
+        summary["surface_tilt"] = surface_tilt_summary(first, period, source.grid.pixel_size)
     if correlator is not None:
         rows = correlator.rows()
         summary["correlation"] = correlator.summary(settings.spin_up)

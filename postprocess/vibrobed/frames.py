@@ -228,6 +228,25 @@ def bed_surface_height(frame: Frame, gas_is_bright: bool = True) -> float:
     return float(grid.to_y(top) + min(max(fraction, 0.0), 1.0) * grid.pixel_size)
 
 
+def surface_tilt(frame: Frame, gas_is_bright: bool = True) -> float:
+    """Bed surface of the right half minus that of the left half [m] (bed_surface_height of each).
+
+    The amplitude of the container's first sloshing mode: a bed whose surface rocks from side
+    to side at f/2 gives frames two periods apart that are alike and frames one period apart
+    that are mirror images, without any bubble lattice.
+    """
+    grid, half = frame.grid, frame.grid.nx // 2
+    if half < 1:
+        return 0.0
+    x_mid = grid.x0 + half * grid.pixel_size
+    left = Frame(frame.data[:, :half], frame.time, PixelGrid(grid.x0, x_mid, grid.y0, grid.y1, grid.pixel_size),
+                 frame.quantity)
+    right = Frame(frame.data[:, grid.nx - half:], frame.time,
+                  PixelGrid(grid.x1 - half * grid.pixel_size, grid.x1, grid.y0, grid.y1, grid.pixel_size),
+                  frame.quantity)
+    return bed_surface_height(right, gas_is_bright) - bed_surface_height(left, gas_is_bright)
+
+
 @dataclass(frozen=True)
 class BedWindowSettings:
     """Margins [m] of the automatic bed window (None: the default number of pixels)."""

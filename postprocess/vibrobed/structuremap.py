@@ -68,6 +68,7 @@ class MapPoint:
     lambda_H: float | None
     D_b: float | None
     f_r_star: float | None = None  # Eq. 1 as the sweep table recorded it (when h0 is not known)
+    sloshing: bool = False  # the surface rocks side to side at f/2 (analysis surface_tilt): never rows
 
     @property
     def contrast(self) -> float | None:
@@ -75,7 +76,7 @@ class MapPoint:
 
     @property
     def rows(self) -> bool:
-        return has_rows(self.r_2T, self.r_1T, self.bubbles_per_row)
+        return not self.sloshing and has_rows(self.r_2T, self.r_1T, self.bubbles_per_row)
 
     def as_dict(self) -> dict:
         return {"case": self.case, "path": str(self.path), "frequency": self.frequency, "amplitude": self.amplitude,
@@ -133,7 +134,8 @@ def read_point(case_dir: Path) -> MapPoint:
         h0=value("bed", "h0"), width=value("bed", "width"), d_p=value("particles", "d_p"),
         rho_p=value("particles", "rho_p"), eps_s=theory.EPS_S_MEASURED if eps is None else eps,
         r_2T=_mean(r.get("2T")), r_1T=_mean(r.get("1T")), bubbles_per_row=_mean(bubbles.get("bubbles_per_row")),
-        lambda_H=_mean(bubbles.get("lambda_H")), D_b=_mean(bubbles.get("D_b")))
+        lambda_H=_mean(bubbles.get("lambda_H")), D_b=_mean(bubbles.get("D_b")),
+        sloshing=bool(_dig(summary, "surface_tilt", "sloshing")))
 
 
 def _number(text: str | None) -> float | None:
@@ -192,7 +194,8 @@ def read_table(table: Path) -> list[MapPoint]:
             width=get("bed.width"), d_p=get("particles.d_p"), rho_p=get("particles.rho_p"),
             eps_s=theory.EPS_S_MEASURED if eps is None else eps, r_2T=get("correlation.r.2T.mean"),
             r_1T=get("correlation.r.1T.mean"), bubbles_per_row=get("bubbles.bubbles_per_row.mean"),
-            lambda_H=get("bubbles.lambda_H.mean"), D_b=get("bubbles.D_b.mean"), f_r_star=get("f_r_star")))
+            lambda_H=get("bubbles.lambda_H.mean"), D_b=get("bubbles.D_b.mean"), f_r_star=get("f_r_star"),
+            sloshing=row.get("surface_tilt.sloshing") == "True"))
     if not points:
         raise VibrobedError(f"{table}: no analysed case")
     return points

@@ -136,3 +136,28 @@ def lattice_centres(grid: PixelGrid, lattice: Lattice):
     def centres_at(time: float, _index: int) -> np.ndarray:
         return lattice.centres(time, grid.x1 - grid.x0) + [grid.x0, 0.0]
     return centres_at
+
+
+@dataclass(frozen=True)
+class SloshingBed:
+    """A bed whose surface rocks from side to side at f/2 (the container's first sloshing mode):
+    h(x, t) = height + tilt cos(pi x / W) cos(pi t / period), and a flat gas pocket above the
+    distributor under the low side, which changes side every period.  No bubble lattice, yet
+    frames two periods apart are alike and frames one period apart are mirror images."""
+
+    period: float = 0.2
+    height: float = 0.06  # [m] mean surface
+    tilt: float = 0.02  # [m] surface amplitude at the walls
+    pocket_height: float = 0.014  # [m] centre of the gas pocket above the distributor
+    pocket_size: tuple[float, float] = (0.06, 0.008)  # [m] its width and height
+
+    def frame(self, grid: PixelGrid, time: float, bed_alpha: float = 0.6) -> Frame:
+        x, y = grid.pixel_centres()
+        width = grid.x1 - grid.x0
+        phase = np.cos(np.pi * time / self.period)
+        surface = self.height + self.tilt * np.cos(np.pi * (x - grid.x0) / width) * phase
+        data = np.where(y < surface, bed_alpha, 0.0).astype(np.float32)
+        low_side = grid.x0 + (0.75 if phase >= 0 else 0.25) * width
+        a, b = self.pocket_size[0] / 2, self.pocket_size[1] / 2
+        data[((x - low_side) / a) ** 2 + ((y - self.pocket_height) / b) ** 2 < 1.0] = 0.0
+        return Frame(data, time, grid)

@@ -13,7 +13,7 @@ import csv
 import numpy as np
 import pytest
 
-from synthetic import HeavingBed, Lattice, heaving_frames, lattice_centres, random_centres
+from synthetic import HeavingBed, Lattice, SloshingBed, heaving_frames, lattice_centres, random_centres
 from vibrobed.analysis import AnalysisSettings, run_analysis
 from vibrobed.errors import VibrobedError
 from vibrobed.frames import BedWindowSettings, PixelGrid
@@ -66,6 +66,29 @@ def test_triangular_lattice_repeats_every_two_periods_in_the_bed_window(tmp_path
     assert _r(bed, "r_fluctuation") - _r(bed, "r_fluctuation", "1T") > 0.9
     # In the whole domain the freeboard makes even the half-shifted rows look alike.
     assert _r(full, "r", "1T") > 0.6 and _r(full) - _r(full, "r", "1T") < 0.3
+
+
+def test_a_sloshing_surface_is_flagged_and_the_others_are_not(tmp_path):
+    # The surface rocks at f/2 with a gas pocket under its low side: the bed window then shows
+    # the f/2 contrast of a lattice (the confounder), and the surface tilt gives it away.
+    sloshing = SloshingBed()
+    source = FrameSource("synthetic", "synthetic sloshing bed", GRID, len(TIMES),
+                         lambda: (sloshing.frame(GRID, t) for t in TIMES))
+    summary = _analyse(source, tmp_path / "sloshing", "bed")
+    tilt = summary["surface_tilt"]
+    print(f"sloshing: r(2T) {_r(summary):.2f}, r(T) {_r(summary, 'r', '1T'):.2f}; tilt rms "
+          f"{tilt['rms'] * 1e3:.1f} mm, tilt r(T) {tilt['r']['1T']['mean']:.2f}")
+    assert _r(summary) - _r(summary, "r", "1T") > 0.9
+    assert tilt["sloshing"] and tilt["r"]["1T"]["mean"] < -0.9 and tilt["r"]["2T"]["mean"] > 0.9
+    # right half minus left half, each half's surface at its mean height: 2 x tilt x 2/pi, rms / sqrt(2)
+    assert tilt["rms"] == pytest.approx(2 * sloshing.tilt * 2 / np.pi / np.sqrt(2), rel=0.15)
+    with open(tmp_path / "sloshing" / "bed" / "bed_surface.csv") as handle:
+        assert "tilt" in next(csv.DictReader(handle))
+    # A lattice, chaotic bubbles and a surface that only heaves do not slosh.
+    for name, centres in (("lattice", lattice_centres(GRID, Lattice(bed_height=GRID.y1))),
+                          ("random", random_centres(GRID, BED, bubbles=8)), ("heave", None)):
+        other = _analyse(_source(centres), tmp_path / name, "bed")
+        assert not other["surface_tilt"]["sloshing"], name
 
 
 def test_a_bed_that_only_heaves_never_reads_as_structured(tmp_path):

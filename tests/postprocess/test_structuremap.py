@@ -137,6 +137,28 @@ def test_map_from_the_sweep_table(tmp_path):
     assert main(["map", str(table), "-o", str(tmp_path / "out2"), "--bands", "0.02"]) == 1  # no folders
 
 
+def test_a_sloshing_bed_is_never_rows(tmp_path):
+    # rows by r and bubbles, but the analysis found the surface rocking at f/2: from the case
+    # folder and from the sweep table's flattened column alike
+    import csv
+
+    for k, sloshing in enumerate((True, False)):
+        case = tmp_path / "sweep" / f"case{k}"
+        (case / "analysis").mkdir(parents=True)
+        (case / "analysis" / "summary.json").write_text(json.dumps(
+            {**_summary(5.0, 0.8, 0.3, 3.0, {"amplitude": 8e-3}), "surface_tilt": {"sloshing": sloshing}}))
+    _, points = build_map([tmp_path / "sweep"])
+    assert [(p.case, p.rows) for p in points] == [("case0", False), ("case1", True)]
+    table = tmp_path / "sweep.csv"
+    with open(table, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["case", "vibration.frequency", "vibration.amplitude", "correlation.r.2T.mean",
+                         "correlation.r.1T.mean", "bubbles.bubbles_per_row.mean", "surface_tilt.sloshing"])
+        writer.writerows([["a", 5.0, 8e-3, 0.8, 0.3, 3.0, True], ["b", 5.0, 8e-3, 0.8, 0.3, 3.0, False]])
+    _, points = build_map([table])
+    assert [(p.case, p.rows) for p in points] == [("a", False), ("b", True)]
+
+
 def test_band_edges_cover_the_window():
     assert band_edges(10, 3) == [(0, 3), (3, 6), (6, 10)]
     assert band_edges(9, 3) == [(0, 3), (3, 6), (6, 9)]

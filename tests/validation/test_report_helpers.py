@@ -31,6 +31,13 @@ def test_one_bubble_per_row_is_not_rows():
     assert rep.verdict(rep.metrics(summary(0.8, 0.3, per_row=1.0))) == "no rows"
 
 
+def test_a_sloshing_surface_is_never_rows():
+    # the f/2 contrast and enough bubbles, but the surface rocks side to side at f/2
+    sloshing = {**summary(0.8, 0.3), "surface_tilt": {"sloshing": True}}
+    assert rep.verdict(rep.metrics(sloshing)) == "no rows (sloshing)"
+    assert rep.verdict(rep.metrics({**summary(0.8, 0.3), "surface_tilt": {"sloshing": False}})) == "rows"
+
+
 def test_no_bubbles():
     assert rep.verdict(rep.metrics(summary(0.99, 0.99, db=None, per_frame=0.0))) == "no bubbles"
 

@@ -78,6 +78,8 @@ def test_verdicts_follow_the_stated_criterion(data):
         if r["verdict"] == "rows":
             assert m["r2T"] - m["r1T"] >= c["rows_dr"] - 1e-12
             assert m["per_row"] >= c["rows_per_row"] - 1e-12
+        elif r["verdict"] == "no rows (sloshing)":
+            assert m["sloshing"]
         elif r["verdict"] == "no rows":
             assert (m["r2T"] - (m["r1T"] or 0) < c["rows_dr"]
                     or (m["per_row"] or 0) < c["rows_per_row"])

@@ -57,7 +57,7 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
     """The scalars the report uses, read from a vibrobed analyse summary.json (SI)."""
     keys = ("r2T", "r2T_sd", "r1T", "r1T_sd", "D_b", "D_b_sd", "D_b_n", "u_b", "u_b_sd",
             "u_b_n", "lambda_H", "lambda_H_sd", "lambda_V", "lambda_V_sd", "lambda_V_n",
-            "per_row", "per_row_sd", "per_frame", "tracks")
+            "per_row", "per_row_sd", "per_frame", "tracks", "sloshing")
     m: dict[str, float | None] = {k: None for k in keys}
     if not summary:
         return m
@@ -74,6 +74,7 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
         if k + "_n" in m:
             m[k + "_n"] = d.get("count")
     m["per_frame"] = b.get("bubbles_per_frame", {}).get("mean")
+    m["sloshing"] = (summary.get("surface_tilt") or {}).get("sloshing")
     for sens in summary.get("sensitivity", []) or []:       # D_b at the other thresholds
         thr = sens.get("gas_threshold")
         if thr is not None:
@@ -83,11 +84,13 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
 
 
 def verdict(m: dict) -> str:
-    """rows / no rows (criterion ROWS_DR, ROWS_PER_ROW) or no bubbles."""
+    """rows / no rows (criterion ROWS_DR, ROWS_PER_ROW; never rows when the surface sloshes) or no bubbles."""
     if m["per_frame"] is None or m["r2T"] is None:
         return "n/a"
     if m["per_frame"] < 0.5 or m["D_b"] is None:
         return "no bubbles"
+    if m.get("sloshing"):
+        return "no rows (sloshing)"  # the f/2 contrast is the rocking surface's, not a lattice's
     dr = m["r2T"] - (m["r1T"] or 0.0)
     if dr >= ROWS_DR and (m["per_row"] or 0.0) >= ROWS_PER_ROW:
         return "rows"
@@ -527,7 +530,10 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
             f"Structure criterion (docs/physics.md, structure measure): **rows** when "
             f"r(2T) − r(T) ≥ {ROWS_DR} *and* "
             f"≥ {ROWS_PER_ROW:g} bubbles per row on average; **no bubbles** when fewer than 0.5 "
-            "bubbles per frame are found (gas fraction > 0.8); otherwise **no rows**. "
+            "bubbles per frame are found (gas fraction > 0.8); **no rows (sloshing)** when the bed "
+            "surface rocks from side to side at f/2 (the tilt between its halves anticorrelated one "
+            "period on, r ≤ −0.5, with an rms of ≥ 5 % of the bed height): that gives r(2T) > r(T) "
+            "without a lattice; otherwise **no rows**. "
             "Experiment (Table 1 row 2, 212–300 µm): D_b = 20 ± 3 mm, u_b = 0.31 ± 0.04 m/s, "
             "λ_V ≈ 62 mm, h_1,c = 44 mm; structured r(2T) ≈ 0.6–0.8 (Fig. 3, read from the figure: "
             "the text gives no number), free bubbling about an order of magnitude lower (Fig. 4B).",
@@ -810,7 +816,7 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
         exp = want.get(r["model"])
         if r["model"] == "SrivastavaSundaresan":
             exp = "rows" if abs(r["U_Umf"] - u_ss) < 1e-9 else "no rows"
-        if r["verdict"] == exp:
+        if r["verdict"] == exp or r["verdict"].startswith(f"{exp} ("):
             agree = "matches"
         elif exp == "no rows" and r["verdict"] == "no bubbles":
             agree = ("matches only trivially (no rows because no bubbles at all; the paper's bed "
