@@ -273,6 +273,9 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                    for t, h, d, late in zip(first.times.tolist(), first.surfaces.tolist(), first.tilts.tolist(),
                                             first.late.tolist())])
         summary["surface_tilt"] = surface_tilt_summary(first, period, source.grid.pixel_size)
+        plots.surface_series(first.times, first.surfaces, first.tilts, output / "bed_surface.png", settings.spin_up,
+                             window.grid.y1 if window.mode == "bed" else None, f"{name} bed surface".strip())
+        summary["figures"].append("bed_surface.png")
     if correlator is not None:
         rows = correlator.rows()
         summary["correlation"] = correlator.summary(settings.spin_up)

@@ -1,6 +1,7 @@
 """vibroBed: figures of the analyses (matplotlib, Agg canvas, no pyplot state).
 
 - snapshot strip with detected bubbles outlined and the analysis window drawn
+- bed surface and surface tilt against time
   (the paper's Fig. 2B);
 - r(t) for lags 2T and T, and the fluctuation r beside it;
 - r against a swept parameter (Fig. 3);
@@ -105,6 +106,29 @@ def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: fl
     values = np.array([[v for k, v in row.items() if k != "t"] for row in rows], dtype=float)
     lowest = float(np.nanmin(values)) if np.isfinite(values).any() else 0.0
     ax.set_ylim(min(-0.2, lowest - 0.05), 1.05)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)
+
+
+def surface_series(times: Sequence[float], surfaces: Sequence[float], tilts: Sequence[float], path: Path,
+                   spin_up: float = 0.0, window_top: float | None = None, title: str = "") -> Path:
+    """Bed surface height and surface tilt (right half - left half) against time, in mm; the
+    bed window's top dashed, the spin-up shaded.  A sloshing bed shows a tilt that changes
+    sign every period."""
+    t = np.asarray(times, dtype=float)
+    figure = _figure(6.0, 3.2)
+    ax = figure.subplots()
+    ax.plot(t, 1e3 * np.asarray(surfaces, dtype=float), lw=1, color="C0", label="bed surface")
+    ax.plot(t, 1e3 * np.asarray(tilts, dtype=float), lw=1, color="C3", label="tilt (right - left half)")
+    if window_top is not None:
+        ax.axhline(1e3 * window_top, color="C0", ls="--", lw=0.8, label="bed window top")
+    ax.axhline(0.0, color="0.5", lw=0.5)
+    if t.size and spin_up > t.min():
+        ax.axvspan(t.min(), spin_up, color="0.9", label="spin-up")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("height [mm]")
     ax.legend(fontsize=7)
     ax.set_title(title, fontsize=8)
     figure.tight_layout()

@@ -84,6 +84,8 @@ def test_a_sloshing_surface_is_flagged_and_the_others_are_not(tmp_path):
     assert tilt["rms"] == pytest.approx(2 * sloshing.tilt * 2 / np.pi / np.sqrt(2), rel=0.15)
     with open(tmp_path / "sloshing" / "bed" / "bed_surface.csv") as handle:
         assert "tilt" in next(csv.DictReader(handle))
+    assert (tmp_path / "sloshing" / "bed" / "bed_surface.png").stat().st_size > 0
+    assert "bed_surface.png" in summary["figures"]
     # A lattice, chaotic bubbles and a surface that only heaves do not slosh.
     for name, centres in (("lattice", lattice_centres(GRID, Lattice(bed_height=GRID.y1))),
                           ("random", random_centres(GRID, BED, bubbles=8)), ("heave", None)):
