@@ -35,7 +35,8 @@ from . import plots
 from .bubbles import BubbleStatistics, DetectionSettings, TrackingSettings, table1_row
 from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator
 from .errors import VibrobedError
-from .frames import BedWindowSettings, Frame, Window, bed_surface_height, bed_window, surface_tilt
+from .frames import (SLOSHING_MODES, BedWindowSettings, Frame, Window, bed_surface_height, bed_window,
+                     surface_mode_amplitudes)
 from .report import SUMMARY_NAME, write_csv, write_json
 from .sources import FrameSource
 
@@ -72,7 +73,7 @@ class FirstPass:
 
     times: np.ndarray
     surfaces: np.ndarray  # [m], one per frame read
-    tilts: np.ndarray  # [m] right-half minus left-half surface, one per frame read
+    modes: np.ndarray  # [m] sloshing-mode amplitudes of the surface (frames x SLOSHING_MODES)
     late: np.ndarray  # frames after the spin-up (those the window and the mean are taken over)
     time_mean: np.ndarray  # on the source grid
 
@@ -86,7 +87,7 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
     from tqdm import tqdm
 
     gas_is_bright = not settings.detection.dark_bubbles
-    times, surfaces, tilts, late = [], [], [], []
+    times, surfaces, modes, late = [], [], [], []
     total_late = total_all = None
     with tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=desc or "surfaces",
               leave=False) as progress:
@@ -96,7 +97,7 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
                 continue
             times.append(frame.time)
             surfaces.append(bed_surface_height(frame, gas_is_bright))
-            tilts.append(surface_tilt(frame, gas_is_bright))
+            modes.append(surface_mode_amplitudes(frame, gas_is_bright))
             late.append(frame.time >= settings.spin_up)
             data = frame.data.astype(np.float64)
             total_all = data if total_all is None else total_all + data
@@ -106,14 +107,15 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
         raise VibrobedError("missing frames: no frame was read")
     late_array = np.asarray(late, dtype=bool)
     mean = total_late / late_array.sum() if total_late is not None else total_all / len(times)
-    return FirstPass(np.asarray(times), np.asarray(surfaces), np.asarray(tilts), late_array, mean)
+    return FirstPass(np.asarray(times), np.asarray(surfaces), np.asarray(modes).reshape(len(times), -1),
+                     late_array, mean)
 
 
-#: sloshing: the surface tilt repeats with the opposite sign after one period (its lag-T
+#: sloshing: a surface mode comes back with the opposite sign one period on (its lag-T
 #: correlation at most this) ...
-SLOSHING_MAX_TILT_R1T = -0.5
+SLOSHING_MAX_R1T = -0.5
 #: ... and its rms is at least this fraction of the mean bed height (and at least 2 pixels)
-SLOSHING_MIN_TILT_RMS = 0.05
+SLOSHING_MIN_RMS = 0.05
 
 
 def _lag_correlation(times: np.ndarray, values: np.ndarray, lag: float, tolerance: float) -> tuple[float | None, int]:
@@ -127,23 +129,24 @@ def _lag_correlation(times: np.ndarray, values: np.ndarray, lag: float, toleranc
     return float(np.corrcoef(a, b)[0, 1]), int(a.size)
 
 
-def surface_tilt_summary(first: FirstPass, period: float | None, pixel_size: float) -> dict:
-    """Sloshing diagnostic of the frames after the spin-up: rms of the surface tilt (right half
-    minus left half), its correlation one and two periods on, and whether the bed sloshes at f/2."""
+def sloshing_summary(first: FirstPass, period: float | None, pixel_size: float) -> dict:
+    """Sloshing diagnostic of the frames after the spin-up: per surface mode, the rms of its
+    amplitude and its correlation one and two periods on; ``detected`` when a mode sloshes at f/2."""
     used = first.used
-    times, tilts, surfaces = first.times[used], first.tilts[used], first.surfaces[used]
-    rms = float(np.sqrt(np.mean((tilts - tilts.mean()) ** 2))) if tilts.size else None
-    out: dict = {"rms": rms, "mean": float(tilts.mean()) if tilts.size else None,
-                 "frames": int(tilts.size), "r": {}, "sloshing": False}
-    if period is None or rms is None:
-        return out
-    tolerance = 1e-3 * period
-    for name, lag in (("1T", period), ("2T", 2 * period)):
-        r, pairs = _lag_correlation(times, tilts, lag, tolerance)
-        out["r"][name] = {"mean": r, "pairs": pairs}
-    r1 = out["r"]["1T"]["mean"]
-    big = rms >= max(2 * pixel_size, SLOSHING_MIN_TILT_RMS * float(np.mean(surfaces)))
-    out["sloshing"] = bool(big and r1 is not None and r1 <= SLOSHING_MAX_TILT_R1T)
+    times, surfaces = first.times[used], first.surfaces[used]
+    floor = max(2 * pixel_size, SLOSHING_MIN_RMS * float(np.mean(surfaces))) if surfaces.size else None
+    out: dict = {"modes": [], "detected": False, "mode": None, "min_rms": floor, "max_r1T": SLOSHING_MAX_R1T}
+    for column, n in enumerate(SLOSHING_MODES):
+        amplitude = first.modes[used, column]
+        entry = {"n": n, "rms": float(np.sqrt(np.mean(amplitude ** 2))) if amplitude.size else None, "r": {}}
+        if period is not None and amplitude.size:
+            for name, lag in (("1T", period), ("2T", 2 * period)):
+                r, pairs = _lag_correlation(times, amplitude, lag, 1e-3 * period)
+                entry["r"][name] = {"mean": r, "pairs": pairs}
+            r1 = entry["r"]["1T"]["mean"]
+            if entry["rms"] >= floor and r1 is not None and r1 <= SLOSHING_MAX_R1T and not out["detected"]:
+                out["detected"], out["mode"] = True, n
+        out["modes"].append(entry)
     return out
 
 
@@ -269,11 +272,14 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     }
     if first is not None:
         write_csv(output / "bed_surface.csv",
-                  [{"t": t, "surface": h, "tilt": d, "after_spin_up": int(late)}
-                   for t, h, d, late in zip(first.times.tolist(), first.surfaces.tolist(), first.tilts.tolist(),
-                                            first.late.tolist())])
-        summary["surface_tilt"] = surface_tilt_summary(first, period, source.grid.pixel_size)
-        plots.surface_series(first.times, first.surfaces, first.tilts, output / "bed_surface.png", settings.spin_up,
+                  [{"t": t, "surface": h, **{f"a{n}": a for n, a in zip(SLOSHING_MODES, amplitudes)},
+                    "after_spin_up": int(late)}
+                   for t, h, amplitudes, late in zip(first.times.tolist(), first.surfaces.tolist(),
+                                                     first.modes.tolist(), first.late.tolist())])
+        summary["sloshing"] = sloshing_summary(first, period, source.grid.pixel_size)
+        plots.surface_series(first.times, first.surfaces, {f"a{n}": first.modes[:, k] for k, n in
+                                                           enumerate(SLOSHING_MODES)},
+                             output / "bed_surface.png", settings.spin_up,
                              window.grid.y1 if window.mode == "bed" else None, f"{name} bed surface".strip())
         summary["figures"].append("bed_surface.png")
     if correlator is not None:

@@ -220,14 +220,14 @@ def _print_summary(summary: dict) -> None:
         surface = w["surface"]
         print(f"  bed surface y = {surface['min']:.4g} / {surface['mean']:.4g} / {surface['max']:.4g} m "
               f"(min/mean/max over {surface['count']} frames)")
-    tilt = summary.get("surface_tilt")
-    if tilt and tilt.get("rms") is not None:
-        r1 = (tilt["r"].get("1T") or {}).get("mean")
-        r2 = (tilt["r"].get("2T") or {}).get("mean")
+    sloshing = summary.get("sloshing")
+    if sloshing:
         fmt = lambda r: "n/a" if r is None else f"{r:.2f}"
-        print(f"  surface tilt (right - left half) rms {tilt['rms'] * 1000:.3g} mm, r(1T) {fmt(r1)}, r(2T) {fmt(r2)}"
-              + (": the surface sloshes at f/2 - r(2T) > r(T) then measures the sloshing, not a bubble lattice"
-                 if tilt["sloshing"] else ""))
+        modes = "; ".join(f"a{m['n']} rms {m['rms'] * 1000:.3g} mm, r(1T) {fmt((m['r'].get('1T') or {}).get('mean'))}"
+                          for m in sloshing["modes"] if m["rms"] is not None)
+        print(f"  surface modes: {modes}" + (
+            f": the surface sloshes at f/2 (mode {sloshing['mode']}) - r(2T) > r(T) then measures the sloshing, "
+            "not a bubble lattice" if sloshing["detected"] else ""))
     correlation = summary.get("correlation", {})
     for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r")):
         for label, stat in correlation.get(key, {}).items():

@@ -228,23 +228,33 @@ def bed_surface_height(frame: Frame, gas_is_bright: bool = True) -> float:
     return float(grid.to_y(top) + min(max(fraction, 0.0), 1.0) * grid.pixel_size)
 
 
-def surface_tilt(frame: Frame, gas_is_bright: bool = True) -> float:
-    """Bed surface of the right half minus that of the left half [m] (bed_surface_height of each).
+#: the container's sloshing modes looked for in the bed surface: cos(n pi x / W), n = 1, 2
+SLOSHING_MODES = (1, 2)
+#: column bins of the surface profile they are projected from
+SURFACE_BINS = 16
 
-    The amplitude of the container's first sloshing mode: a bed whose surface rocks from side
-    to side at f/2 gives frames two periods apart that are alike and frames one period apart
-    that are mirror images, without any bubble lattice.
+
+def surface_mode_amplitudes(frame: Frame, gas_is_bright: bool = True,
+                            modes: tuple[int, ...] = SLOSHING_MODES, bins: int = SURFACE_BINS) -> np.ndarray:
+    """Amplitudes a_n [m] of the modes cos(n pi (x - x0) / W) in the frame's bed surface profile.
+
+    The profile is bed_surface_height of each of ``bins`` column bins; a_n is its projection
+    (a surface h = H + a cos(n pi x / W) gives a_n = a).  These are the container's standing
+    surface waves: a fluidized bed that sloshes at f/2 rocks in them (n = 1 side to side,
+    n = 2 a central heap and trough), and its frames then repeat every two periods without any
+    bubble lattice.  The bubbles of a lattice (several per row) live in higher modes.
     """
-    grid, half = frame.grid, frame.grid.nx // 2
-    if half < 1:
-        return 0.0
-    x_mid = grid.x0 + half * grid.pixel_size
-    left = Frame(frame.data[:, :half], frame.time, PixelGrid(grid.x0, x_mid, grid.y0, grid.y1, grid.pixel_size),
-                 frame.quantity)
-    right = Frame(frame.data[:, grid.nx - half:], frame.time,
-                  PixelGrid(grid.x1 - half * grid.pixel_size, grid.x1, grid.y0, grid.y1, grid.pixel_size),
-                  frame.quantity)
-    return bed_surface_height(right, gas_is_bright) - bed_surface_height(left, gas_is_bright)
+    grid = frame.grid
+    size, width = grid.pixel_size, grid.x1 - grid.x0
+    edges = np.linspace(0, grid.nx, max(1, min(bins, grid.nx)) + 1).round().astype(int)
+    heights = np.array([bed_surface_height(
+        Frame(frame.data[:, c0:c1], frame.time,
+              PixelGrid(grid.x0 + c0 * size, grid.x0 + c1 * size, grid.y0, grid.y1, size), frame.quantity),
+        gas_is_bright) for c0, c1 in zip(edges[:-1], edges[1:])])
+    weights = np.diff(edges) * size
+    centres = (edges[:-1] + edges[1:]) * size / (2 * width)
+    deviation = heights - np.average(heights, weights=weights)
+    return np.array([2.0 * np.sum(weights * deviation * np.cos(n * np.pi * centres)) / width for n in modes])
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """vibroBed: figures of the analyses (matplotlib, Agg canvas, no pyplot state).
 
 - snapshot strip with detected bubbles outlined and the analysis window drawn
-- bed surface and surface tilt against time
+- bed surface and its sloshing modes against time
   (the paper's Fig. 2B);
 - r(t) for lags 2T and T, and the fluctuation r beside it;
 - r against a swept parameter (Fig. 3);
@@ -112,16 +112,18 @@ def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: fl
     return _save(figure, path)
 
 
-def surface_series(times: Sequence[float], surfaces: Sequence[float], tilts: Sequence[float], path: Path,
-                   spin_up: float = 0.0, window_top: float | None = None, title: str = "") -> Path:
-    """Bed surface height and surface tilt (right half - left half) against time, in mm; the
-    bed window's top dashed, the spin-up shaded.  A sloshing bed shows a tilt that changes
-    sign every period."""
+def surface_series(times: Sequence[float], surfaces: Sequence[float], modes: dict[str, Sequence[float]],
+                   path: Path, spin_up: float = 0.0, window_top: float | None = None, title: str = "") -> Path:
+    """Bed surface height and the amplitudes of the surface's sloshing modes (``modes``: label ->
+    series, a_n of cos(n pi x / W)) against time, in mm; the bed window's top dashed, the spin-up
+    shaded.  A sloshing bed shows a mode whose amplitude changes sign every period."""
     t = np.asarray(times, dtype=float)
     figure = _figure(6.0, 3.2)
     ax = figure.subplots()
     ax.plot(t, 1e3 * np.asarray(surfaces, dtype=float), lw=1, color="C0", label="bed surface")
-    ax.plot(t, 1e3 * np.asarray(tilts, dtype=float), lw=1, color="C3", label="tilt (right - left half)")
+    for index, (label, series) in enumerate(modes.items()):
+        ax.plot(t, 1e3 * np.asarray(series, dtype=float), lw=1, color=f"C{index + 3}",
+                label=f"{label}, mode cos({label[1:]} pi x/W)")
     if window_top is not None:
         ax.axhline(1e3 * window_top, color="C0", ls="--", lw=0.8, label="bed window top")
     ax.axhline(0.0, color="0.5", lw=0.5)

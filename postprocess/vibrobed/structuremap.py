@@ -68,7 +68,7 @@ class MapPoint:
     lambda_H: float | None
     D_b: float | None
     f_r_star: float | None = None  # Eq. 1 as the sweep table recorded it (when h0 is not known)
-    sloshing: bool = False  # the surface rocks side to side at f/2 (analysis surface_tilt): never rows
+    sloshing: bool = False  # the surface sloshes at f/2 (the analysis's sloshing.detected): never rows
 
     @property
     def contrast(self) -> float | None:
@@ -135,7 +135,7 @@ def read_point(case_dir: Path) -> MapPoint:
         rho_p=value("particles", "rho_p"), eps_s=theory.EPS_S_MEASURED if eps is None else eps,
         r_2T=_mean(r.get("2T")), r_1T=_mean(r.get("1T")), bubbles_per_row=_mean(bubbles.get("bubbles_per_row")),
         lambda_H=_mean(bubbles.get("lambda_H")), D_b=_mean(bubbles.get("D_b")),
-        sloshing=bool(_dig(summary, "surface_tilt", "sloshing")))
+        sloshing=bool(_dig(summary, "sloshing", "detected")))
 
 
 def _number(text: str | None) -> float | None:
@@ -195,7 +195,7 @@ def read_table(table: Path) -> list[MapPoint]:
             eps_s=theory.EPS_S_MEASURED if eps is None else eps, r_2T=get("correlation.r.2T.mean"),
             r_1T=get("correlation.r.1T.mean"), bubbles_per_row=get("bubbles.bubbles_per_row.mean"),
             lambda_H=get("bubbles.lambda_H.mean"), D_b=get("bubbles.D_b.mean"), f_r_star=get("f_r_star"),
-            sloshing=row.get("surface_tilt.sloshing") == "True"))
+            sloshing=row.get("sloshing.detected") == "True"))
     if not points:
         raise VibrobedError(f"{table}: no analysed case")
     return points

@@ -140,24 +140,25 @@ def lattice_centres(grid: PixelGrid, lattice: Lattice):
 
 @dataclass(frozen=True)
 class SloshingBed:
-    """A bed whose surface rocks from side to side at f/2 (the container's first sloshing mode):
-    h(x, t) = height + tilt cos(pi x / W) cos(pi t / period), and a flat gas pocket above the
-    distributor under the low side, which changes side every period.  No bubble lattice, yet
-    frames two periods apart are alike and frames one period apart are mirror images."""
+    """A bed whose surface sloshes at f/2 in the container mode n:
+    h(x, t) = height + amplitude cos(n pi x / W) cos(pi t / period) (n = 1 rocks side to side,
+    n = 2 alternates a central heap and a central trough), and a flat gas pocket above the
+    distributor under the lowest point of the surface, which moves every period.  No bubble
+    lattice, yet frames two periods apart are alike and frames one period apart are not."""
 
+    mode: int = 1
     period: float = 0.2
     height: float = 0.06  # [m] mean surface
-    tilt: float = 0.02  # [m] surface amplitude at the walls
+    amplitude: float = 0.02  # [m] of the surface mode
     pocket_height: float = 0.014  # [m] centre of the gas pocket above the distributor
     pocket_size: tuple[float, float] = (0.06, 0.008)  # [m] its width and height
 
     def frame(self, grid: PixelGrid, time: float, bed_alpha: float = 0.6) -> Frame:
         x, y = grid.pixel_centres()
         width = grid.x1 - grid.x0
-        phase = np.cos(np.pi * time / self.period)
-        surface = self.height + self.tilt * np.cos(np.pi * (x - grid.x0) / width) * phase
-        data = np.where(y < surface, bed_alpha, 0.0).astype(np.float32)
-        low_side = grid.x0 + (0.75 if phase >= 0 else 0.25) * width
+        shape = np.cos(self.mode * np.pi * (x - grid.x0) / width) * np.cos(np.pi * time / self.period)
+        data = np.where(y < self.height + self.amplitude * shape, bed_alpha, 0.0).astype(np.float32)
+        low = x[0, int(np.argmin(shape[0]))]
         a, b = self.pocket_size[0] / 2, self.pocket_size[1] / 2
-        data[((x - low_side) / a) ** 2 + ((y - self.pocket_height) / b) ** 2 < 1.0] = 0.0
+        data[((x - low) / a) ** 2 + ((y - self.pocket_height) / b) ** 2 < 1.0] = 0.0
         return Frame(data, time, grid)

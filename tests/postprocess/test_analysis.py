@@ -68,29 +68,34 @@ def test_triangular_lattice_repeats_every_two_periods_in_the_bed_window(tmp_path
     assert _r(full, "r", "1T") > 0.6 and _r(full) - _r(full, "r", "1T") < 0.3
 
 
-def test_a_sloshing_surface_is_flagged_and_the_others_are_not(tmp_path):
-    # The surface rocks at f/2 with a gas pocket under its low side: the bed window then shows
-    # the f/2 contrast of a lattice (the confounder), and the surface tilt gives it away.
-    sloshing = SloshingBed()
+@pytest.mark.parametrize("mode", [1, 2])
+def test_a_sloshing_surface_is_flagged(tmp_path, mode):
+    # The surface sloshes at f/2 with a gas pocket under its lowest point: the bed window then
+    # shows the f/2 contrast of a lattice (the confounder), and the surface modes give it away.
+    bed = SloshingBed(mode=mode)
     source = FrameSource("synthetic", "synthetic sloshing bed", GRID, len(TIMES),
-                         lambda: (sloshing.frame(GRID, t) for t in TIMES))
-    summary = _analyse(source, tmp_path / "sloshing", "bed")
-    tilt = summary["surface_tilt"]
-    print(f"sloshing: r(2T) {_r(summary):.2f}, r(T) {_r(summary, 'r', '1T'):.2f}; tilt rms "
-          f"{tilt['rms'] * 1e3:.1f} mm, tilt r(T) {tilt['r']['1T']['mean']:.2f}")
-    assert _r(summary) - _r(summary, "r", "1T") > 0.9
-    assert tilt["sloshing"] and tilt["r"]["1T"]["mean"] < -0.9 and tilt["r"]["2T"]["mean"] > 0.9
-    # right half minus left half, each half's surface at its mean height: 2 x tilt x 2/pi, rms / sqrt(2)
-    assert tilt["rms"] == pytest.approx(2 * sloshing.tilt * 2 / np.pi / np.sqrt(2), rel=0.15)
-    with open(tmp_path / "sloshing" / "bed" / "bed_surface.csv") as handle:
-        assert "tilt" in next(csv.DictReader(handle))
-    assert (tmp_path / "sloshing" / "bed" / "bed_surface.png").stat().st_size > 0
-    assert "bed_surface.png" in summary["figures"]
-    # A lattice, chaotic bubbles and a surface that only heaves do not slosh.
+                         lambda: (bed.frame(GRID, t) for t in TIMES))
+    summary = _analyse(source, tmp_path, "bed")
+    sloshing = summary["sloshing"]
+    entry = sloshing["modes"][mode - 1]
+    print(f"sloshing mode {mode}: r(2T) {_r(summary):.2f}, r(T) {_r(summary, 'r', '1T'):.2f}; "
+          f"a{mode} rms {entry['rms'] * 1e3:.1f} mm, r(T) {entry['r']['1T']['mean']:.2f}")
+    assert _r(summary) - _r(summary, "r", "1T") > 0.3
+    assert sloshing["detected"] and sloshing["mode"] == mode
+    assert entry["n"] == mode and entry["r"]["1T"]["mean"] < -0.9 and entry["r"]["2T"]["mean"] > 0.9
+    assert entry["rms"] == pytest.approx(bed.amplitude / np.sqrt(2), rel=0.15)  # a_n = amplitude cos(pi t/T)
+    with open(tmp_path / "bed" / "bed_surface.csv") as handle:
+        assert {"a1", "a2"} <= set(next(csv.DictReader(handle)))
+    assert (tmp_path / "bed" / "bed_surface.png").stat().st_size > 0 and "bed_surface.png" in summary["figures"]
+
+
+def test_a_lattice_chaotic_bubbles_and_a_heaving_surface_do_not_slosh(tmp_path):
     for name, centres in (("lattice", lattice_centres(GRID, Lattice(bed_height=GRID.y1))),
+                          ("lattice-surface", lattice_centres(GRID, Lattice(bed_height=BED.height))),
                           ("random", random_centres(GRID, BED, bubbles=8)), ("heave", None)):
-        other = _analyse(_source(centres), tmp_path / name, "bed")
-        assert not other["surface_tilt"]["sloshing"], name
+        summary = _analyse(_source(centres), tmp_path / name, "bed")
+        print(name, [(m["n"], round(m["rms"] * 1e3, 2), m["r"]["1T"]["mean"]) for m in summary["sloshing"]["modes"]])
+        assert not summary["sloshing"]["detected"], name
 
 
 def test_a_bed_that_only_heaves_never_reads_as_structured(tmp_path):

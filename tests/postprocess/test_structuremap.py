@@ -146,14 +146,14 @@ def test_a_sloshing_bed_is_never_rows(tmp_path):
         case = tmp_path / "sweep" / f"case{k}"
         (case / "analysis").mkdir(parents=True)
         (case / "analysis" / "summary.json").write_text(json.dumps(
-            {**_summary(5.0, 0.8, 0.3, 3.0, {"amplitude": 8e-3}), "surface_tilt": {"sloshing": sloshing}}))
+            {**_summary(5.0, 0.8, 0.3, 3.0, {"amplitude": 8e-3}), "sloshing": {"detected": sloshing}}))
     _, points = build_map([tmp_path / "sweep"])
     assert [(p.case, p.rows) for p in points] == [("case0", False), ("case1", True)]
     table = tmp_path / "sweep.csv"
     with open(table, "w", newline="") as handle:
         writer = csv.writer(handle)
         writer.writerow(["case", "vibration.frequency", "vibration.amplitude", "correlation.r.2T.mean",
-                         "correlation.r.1T.mean", "bubbles.bubbles_per_row.mean", "surface_tilt.sloshing"])
+                         "correlation.r.1T.mean", "bubbles.bubbles_per_row.mean", "sloshing.detected"])
         writer.writerows([["a", 5.0, 8e-3, 0.8, 0.3, 3.0, True], ["b", 5.0, 8e-3, 0.8, 0.3, 3.0, False]])
     _, points = build_map([table])
     assert [(p.case, p.rows) for p in points] == [("a", False), ("b", True)]

@@ -33,9 +33,9 @@ def test_one_bubble_per_row_is_not_rows():
 
 def test_a_sloshing_surface_is_never_rows():
     # the f/2 contrast and enough bubbles, but the surface rocks side to side at f/2
-    sloshing = {**summary(0.8, 0.3), "surface_tilt": {"sloshing": True}}
+    sloshing = {**summary(0.8, 0.3), "sloshing": {"detected": True}}
     assert rep.verdict(rep.metrics(sloshing)) == "no rows (sloshing)"
-    assert rep.verdict(rep.metrics({**summary(0.8, 0.3), "surface_tilt": {"sloshing": False}})) == "rows"
+    assert rep.verdict(rep.metrics({**summary(0.8, 0.3), "sloshing": {"detected": False}})) == "rows"
 
 
 def test_no_bubbles():

@@ -74,7 +74,7 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
         if k + "_n" in m:
             m[k + "_n"] = d.get("count")
     m["per_frame"] = b.get("bubbles_per_frame", {}).get("mean")
-    m["sloshing"] = (summary.get("surface_tilt") or {}).get("sloshing")
+    m["sloshing"] = (summary.get("sloshing") or {}).get("detected")
     for sens in summary.get("sensitivity", []) or []:       # D_b at the other thresholds
         thr = sens.get("gas_threshold")
         if thr is not None:
@@ -531,8 +531,8 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
             f"r(2T) − r(T) ≥ {ROWS_DR} *and* "
             f"≥ {ROWS_PER_ROW:g} bubbles per row on average; **no bubbles** when fewer than 0.5 "
             "bubbles per frame are found (gas fraction > 0.8); **no rows (sloshing)** when the bed "
-            "surface rocks from side to side at f/2 (the tilt between its halves anticorrelated one "
-            "period on, r ≤ −0.5, with an rms of ≥ 5 % of the bed height): that gives r(2T) > r(T) "
+            "surface sloshes at f/2 (a standing surface mode cos(nπx/W), n = 1 or 2, anticorrelated "
+            "one period on, r ≤ −0.5, with an rms of ≥ 5 % of the bed height): that gives r(2T) > r(T) "
             "without a lattice; otherwise **no rows**. "
             "Experiment (Table 1 row 2, 212–300 µm): D_b = 20 ± 3 mm, u_b = 0.31 ± 0.04 m/s, "
             "λ_V ≈ 62 mm, h_1,c = 44 mm; structured r(2T) ≈ 0.6–0.8 (Fig. 3, read from the figure: "
