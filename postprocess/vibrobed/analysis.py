@@ -114,8 +114,9 @@ def first_pass(source: FrameSource, settings: AnalysisSettings, desc: str = "") 
 #: sloshing: a surface mode comes back with the opposite sign one period on (its lag-T
 #: correlation at most this) ...
 SLOSHING_MAX_R1T = -0.5
-#: ... and its rms is at least this fraction of the mean bed height (and at least 2 pixels)
-SLOSHING_MIN_RMS = 0.05
+#: ... and its rms is at least this fraction of the mean bed height (and at least 2 pixels): the
+#: CFD-DEM beds that slosh reach 40-50 %, a two-fluid bed's weak f/2 surface wave 5 %
+SLOSHING_MIN_RMS = 0.10
 
 
 def _lag_correlation(times: np.ndarray, values: np.ndarray, lag: float, tolerance: float) -> tuple[float | None, int]:

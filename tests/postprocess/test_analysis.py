@@ -89,6 +89,16 @@ def test_a_sloshing_surface_is_flagged(tmp_path, mode):
     assert (tmp_path / "bed" / "bed_surface.png").stat().st_size > 0 and "bed_surface.png" in summary["figures"]
 
 
+def test_a_weak_surface_wave_is_measured_but_not_flagged(tmp_path):
+    # 6 mm on a 60 mm bed (rms 7 % of its height, below the 10 % floor): a two-fluid bed's
+    # weak f/2 surface wave, not a sloshing bed
+    bed = SloshingBed(mode=2, amplitude=0.006)
+    source = FrameSource("synthetic", "weak surface wave", GRID, len(TIMES),
+                         lambda: (bed.frame(GRID, t) for t in TIMES))
+    sloshing = _analyse(source, tmp_path, "bed")["sloshing"]
+    assert sloshing["modes"][1]["r"]["1T"]["mean"] < -0.9 and not sloshing["detected"]
+
+
 def test_a_lattice_chaotic_bubbles_and_a_heaving_surface_do_not_slosh(tmp_path):
     for name, centres in (("lattice", lattice_centres(GRID, Lattice(bed_height=GRID.y1))),
                           ("lattice-surface", lattice_centres(GRID, Lattice(bed_height=BED.height))),

@@ -532,7 +532,7 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
             f"≥ {ROWS_PER_ROW:g} bubbles per row on average; **no bubbles** when fewer than 0.5 "
             "bubbles per frame are found (gas fraction > 0.8); **no rows (sloshing)** when the bed "
             "surface sloshes at f/2 (a standing surface mode cos(nπx/W), n = 1 or 2, anticorrelated "
-            "one period on, r ≤ −0.5, with an rms of ≥ 5 % of the bed height): that gives r(2T) > r(T) "
+            "one period on, r ≤ −0.5, with an rms of ≥ 10 % of the bed height): that gives r(2T) > r(T) "
             "without a lattice; otherwise **no rows**. "
             "Experiment (Table 1 row 2, 212–300 µm): D_b = 20 ± 3 mm, u_b = 0.31 ± 0.04 m/s, "
             "λ_V ≈ 62 mm, h_1,c = 44 mm; structured r(2T) ≈ 0.6–0.8 (Fig. 3, read from the figure: "
