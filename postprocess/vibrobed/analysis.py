@@ -25,7 +25,6 @@ License: GPL-3.0-or-later
 from __future__ import annotations
 
 from collections import deque
-
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
