@@ -32,7 +32,7 @@ import numpy as np
 
 from . import plots
 from .bubbles import BubbleStatistics, DetectionSettings, TrackingSettings, table1_row
-from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator
+from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator, pearson_r
 from .errors import VibrobedError
 from .frames import (SLOSHING_MODES, BedWindowSettings, Frame, Window, bed_surface_height, bed_window,
                      surface_mode_amplitudes)
@@ -124,9 +124,8 @@ def _lag_correlation(times: np.ndarray, values: np.ndarray, lag: float, toleranc
     ok = partner < times.size
     ok[ok] = np.abs(times[partner[ok]] - (times[ok] + lag)) <= tolerance
     a, b = values[ok], values[partner[ok]]
-    if a.size < 3 or a.std() == 0 or b.std() == 0:
-        return None, int(a.size)
-    return float(np.corrcoef(a, b)[0, 1]), int(a.size)
+    r = pearson_r(a, b) if a.size >= 3 else float("nan")
+    return (None if not np.isfinite(r) else r), int(a.size)
 
 
 def sloshing_summary(first: FirstPass, period: float | None, pixel_size: float) -> dict:
