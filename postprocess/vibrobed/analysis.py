@@ -12,12 +12,13 @@ Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.
    the bed's structure and not the bed/freeboard contrast of a moving surface;
    'full' keeps the whole frame, a window given by the user is used as it is.
 3. Second pass on the window: correlation (r and the fluctuation r), bubbles,
-   snapshots.
+   snapshots, and the lateral profile of the upper bed, whose r one and two
+   periods on and lateral shift show whether rows alternate (a lattice).
 
 Memory is independent of the run length: the correlator keeps the frames
 within the largest lag, the bubble statistics keep running sums, the snapshot
 strip a handful of frames, the first pass one summed frame and one surface
-height per frame.
+height per frame, the row measure one pixel row per frame.
 
 License: GPL-3.0-or-later
 """
@@ -34,8 +35,8 @@ from . import plots
 from .bubbles import BubbleStatistics, DetectionSettings, TrackingSettings, table1_row
 from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator, pearson_r
 from .errors import VibrobedError
-from .frames import (SLOSHING_MODES, BedWindowSettings, Frame, Window, bed_surface_height, bed_window,
-                     surface_mode_amplitudes)
+from .frames import (ROW_BAND, SLOSHING_MODES, BedWindowSettings, Frame, PixelGrid, Window, bed_surface_height,
+                     bed_window, lateral_profile, row_band, surface_mode_amplitudes)
 from .report import SUMMARY_NAME, write_csv, write_json
 from .sources import FrameSource
 
@@ -149,6 +150,52 @@ def sloshing_summary(first: FirstPass, period: float | None, pixel_size: float) 
     return out
 
 
+def lateral_rows_summary(profiles: list[Frame], period: float, settings: AnalysisSettings,
+                         window_grid: PixelGrid) -> dict:
+    """The rows in the upper bed from the lateral profiles of the frames (frames.lateral_profile):
+    their Pearson r one and two periods on (a triangular lattice: r(T) < 0 < r(2T)), the
+    dominant lateral wavelength (the spacing of the bubbles in a row) and the median lateral
+    shift that best maps a profile onto the one a period later (half the spacing in a lattice)."""
+    # the frames' own pairing rules (interpolation, time tolerance) as for the frames' r
+    correlator = PeriodicCorrelator(period, (2.0, 1.0), settings.interpolate, settings.time_tolerance,
+                                    variance_floor=settings.variance_floor)
+    for profile in profiles:
+        correlator.push(profile)
+    spin_up = settings.spin_up
+    r0, r1 = row_band(window_grid)
+    size = window_grid.pixel_size
+    out: dict = {"band": {"fractions": list(ROW_BAND), "y0": window_grid.to_y(r0) - 0.5 * size,
+                          "y1": window_grid.to_y(r1 - 1) + 0.5 * size},
+                 "r": correlator.summary(spin_up)["r"], "wavelength": None, "shift_1T": None,
+                 "shift_over_wavelength": None, "shift_pairs": 0}
+    late = [p for p in profiles if p.time >= spin_up] or profiles
+    data = np.array([p.data[0] for p in late], dtype=np.float64)
+    data = np.where(np.isfinite(data), data, np.nanmean(data, axis=1, keepdims=True))
+    deviation = data - data.mean(axis=1, keepdims=True)
+    power = np.mean(np.abs(np.fft.rfft(deviation, axis=1)) ** 2, axis=0)
+    columns = data.shape[1]
+    if power.size < 2 or not np.isfinite(power[1:]).all() or power[1:].max() <= 0:
+        return out
+    wavelength = columns * size / (1 + int(np.argmax(power[1:])))
+    out["wavelength"] = wavelength
+    times = np.array([p.time for p in late])
+    partner = np.searchsorted(times, times + period - 1e-3 * period)
+    reach = int(min(columns // 2, max(1, round(0.6 * wavelength / size))))
+    shifts = []
+    for i, j in enumerate(partner):
+        if j >= times.size or abs(times[j] - times[i] - period) > 1e-3 * period:
+            continue
+        a, b = deviation[i], deviation[j]
+        score = [np.dot(a[max(0, -k):columns - max(0, k)], b[max(0, k):columns - max(0, -k)]) / (columns - abs(k))
+                 for k in range(-reach, reach + 1)]
+        shifts.append(abs(int(np.argmax(score)) - reach) * size)
+    if shifts:
+        out["shift_1T"] = float(np.median(shifts))
+        out["shift_over_wavelength"] = out["shift_1T"] / wavelength
+        out["shift_pairs"] = len(shifts)
+    return out
+
+
 def window_mode(source: FrameSource, settings: AnalysisSettings) -> str:
     """'bed' or 'full': the settings' mode with 'auto' resolved for this source."""
     if settings.window_mode not in WINDOW_MODES:
@@ -226,6 +273,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
             statistics.append(BubbleStatistics(detection, settings.tracking, window.grid.pixel_size, settings.spin_up))
     picker = _SnapshotPicker(settings.snapshots if settings.bubbles else 0,
                              None if period is None else 0.5 * period, settings.spin_up)
+    profiles: list[Frame] = []  # lateral profiles of the upper bed (lateral_rows_summary)
     frames_read = 0
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
                     leave=False)
@@ -245,6 +293,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
             frame = full if window.is_whole else full.cropped(window)
             if correlator is not None:
                 correlator.push(frame)
+                profiles.append(lateral_profile(frame))
             if statistics:
                 keep = picker.wants(frame)
                 found = statistics[0].push(frame, keep_labels=keep, surface_height=surface)
@@ -289,6 +338,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                 f"missing frames: the run ({frames_read} frames) is shorter than the lag "
                 f"{max(settings.lags_in_periods):g} periods"
             )
+        summary["lateral_rows"] = lateral_rows_summary(profiles, period, settings, window.grid)
         write_csv(output / "correlation.csv", rows)
         write_json(output / "correlation.json", {**summary["correlation"], "window": summary["window"]})
         plots.correlation_series(rows, output / "correlation.png", settings.spin_up,

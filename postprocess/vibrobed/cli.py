@@ -229,6 +229,15 @@ def _print_summary(summary: dict) -> None:
             f": the surface sloshes at f/2 (mode {sloshing['mode']}) - r(2T) > r(T) then measures the sloshing, "
             "not a bubble lattice" if sloshing["detected"] else ""))
     correlation = summary.get("correlation", {})
+    rows = summary.get("lateral_rows")
+    if rows:
+        fmt = lambda r: "undefined" if r is None else f"{r:.2f}"
+        line = (f"  upper-bed rows (y {rows['band']['y0']:.4g}..{rows['band']['y1']:.4g} m): lateral profile "
+                f"r(2T) {fmt(rows['r']['2T']['mean'])}, r(1T) {fmt(rows['r']['1T']['mean'])}")
+        if rows["wavelength"] is not None and rows["shift_1T"] is not None:
+            line += (f"; spacing {rows['wavelength'] * 1000:.3g} mm, shifted {rows['shift_1T'] * 1000:.3g} mm one "
+                     f"period on ({rows['shift_over_wavelength']:.2f} spacing; a lattice: 0.5)")
+        print(line)
     for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r")):
         for label, stat in correlation.get(key, {}).items():
             undefined = stat.get("undefined_after_spin_up", 0)

@@ -257,6 +257,38 @@ def surface_mode_amplitudes(frame: Frame, gas_is_bright: bool = True,
     return np.array([2.0 * np.sum(weights * deviation * np.cos(n * np.pi * centres)) / width for n in modes])
 
 
+#: the part of the bed window (fractions of its height) whose lateral profile shows the rows:
+#: the upper half, where the bubbles of a row have formed (lower down the gas enters as layers)
+ROW_BAND = (0.5, 1.0)
+
+
+def row_band(grid: PixelGrid, band: tuple[float, float] = ROW_BAND) -> tuple[int, int]:
+    """Rows [r0, r1) of ``grid`` in ``band`` (fractions of its height from the bottom)."""
+    lo, hi = band
+    if not 0.0 <= lo < hi <= 1.0:
+        raise VibrobedError(f"row band {band}: needs 0 <= lower < upper <= 1 (fractions of the window height)")
+    r0 = min(int(np.floor(lo * grid.ny)), grid.ny - 1)
+    return r0, max(r0 + 1, int(np.ceil(hi * grid.ny)))
+
+
+def lateral_profile(frame: Frame, band: tuple[float, float] = ROW_BAND) -> Frame:
+    """The column means of ``frame`` over the rows in ``band`` (fractions of its height from
+    the bottom), as a frame one pixel high.
+
+    A row of bubbles is a lateral wave in it; in a triangular lattice the row one period on
+    is shifted by half a spacing, so the profile changes sign one period on and comes back
+    two periods on.  Chaotic bubbles leave noise, a bubble-free bed a flat profile.
+    """
+    grid = frame.grid
+    r0, r1 = row_band(grid, band)
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns (outside the mesh)
+        values = np.nanmean(frame.data[r0:r1], axis=0).astype(np.float64)
+    y0 = grid.y0 + r0 * grid.pixel_size
+    return Frame(values[None, :], frame.time, PixelGrid(grid.x0, grid.x1, y0, y0 + grid.pixel_size, grid.pixel_size),
+                 frame.quantity, frame.source)
+
+
 @dataclass(frozen=True)
 class BedWindowSettings:
     """Margins [m] of the automatic bed window (None: the default number of pixels)."""

@@ -68,6 +68,33 @@ def test_triangular_lattice_repeats_every_two_periods_in_the_bed_window(tmp_path
     assert _r(full, "r", "1T") > 0.6 and _r(full) - _r(full, "r", "1T") < 0.3
 
 
+def _rows(summary: dict, lag: str) -> float | None:
+    return summary["lateral_rows"]["r"][lag]["mean"]
+
+
+def test_rows_of_a_lattice_alternate_by_half_a_spacing_in_the_upper_bed(tmp_path):
+    lattice = Lattice(bed_height=GRID.y1)
+    rows = _analyse(_source(lattice_centres(GRID, lattice)), tmp_path, "bed")["lateral_rows"]
+    print(f"lattice rows: r(2T) {rows['r']['2T']['mean']:.2f}, r(T) {rows['r']['1T']['mean']:.2f}, "
+          f"spacing {rows['wavelength'] * 1e3:.1f} mm, shift {rows['shift_1T'] * 1e3:.1f} mm")
+    # r(T) is not -1: dips 20 mm wide every 50 mm, shifted by 25 mm, do not overlap, and the
+    # shifted rows hold one bubble fewer (3 instead of 4 at the walls)
+    assert rows["r"]["1T"]["mean"] < -0.25 and rows["r"]["2T"]["mean"] > 0.9
+    assert rows["wavelength"] == pytest.approx(lattice.lambda_h, rel=0.05)
+    assert rows["shift_over_wavelength"] == pytest.approx(0.5, abs=0.08) and rows["shift_pairs"] > 50
+    assert rows["band"]["y0"] > 0.04 and rows["band"]["y1"] < BED.lowest_after_transient
+
+
+def test_rows_of_chaotic_bubbles_do_not_alternate_and_a_bed_without_bubbles_has_none(tmp_path):
+    chaotic = _analyse(_source(random_centres(GRID, BED, bubbles=8)), tmp_path, "bed")
+    print(f"random rows: r(2T) {_rows(chaotic, '2T'):.2f}, r(T) {_rows(chaotic, '1T'):.2f}")
+    assert abs(_rows(chaotic, "2T")) < 0.2 and abs(_rows(chaotic, "1T")) < 0.2
+    flat = _analyse(_source(), tmp_path, "bed")["lateral_rows"]
+    assert flat["r"]["2T"]["mean"] is None and flat["r"]["1T"]["mean"] is None
+    assert flat["r"]["2T"]["undefined_after_spin_up"] > 0
+    assert flat["wavelength"] is None and flat["shift_1T"] is None
+
+
 @pytest.mark.parametrize("mode", [1, 2])
 def test_a_sloshing_surface_is_flagged(tmp_path, mode):
     # The surface sloshes at f/2 with a gas pocket under its lowest point: the bed window then

@@ -99,3 +99,21 @@ def test_bed_window_bounds_margins_and_refusal():
         bed_window(BED_GRID, np.array([]), BedWindowSettings())
     with pytest.raises(VibrobedError, match="must not be negative"):
         bed_window(BED_GRID, surfaces, BedWindowSettings(wall_margin=-0.01))
+
+
+from vibrobed.frames import lateral_profile, row_band  # noqa: E402
+
+
+def test_lateral_profile_averages_the_upper_half_of_each_column():
+    grid = PixelGrid(0.0, 0.004, 0.0, 0.010, 1e-3)  # 4 columns x 10 rows
+    data = np.tile(np.arange(10, dtype=float)[:, None], (1, 4))  # row index in every column
+    data[7, 1] = np.nan  # a missing pixel is left out of its column's mean
+    data[:, 3] = 20.0
+    profile = lateral_profile(Frame(data, 1.5, grid))
+    assert row_band(grid) == (5, 10)
+    assert profile.data.shape == (1, 4) and profile.time == 1.5
+    assert profile.data[0] == pytest.approx([7.0, (5 + 6 + 8 + 9) / 4, 7.0, 20.0])
+    assert profile.grid.y0 == pytest.approx(0.005) and profile.grid.x1 == pytest.approx(0.004)
+    assert row_band(grid, (0.0, 0.25)) == (0, 3)
+    with pytest.raises(VibrobedError, match="row band"):
+        row_band(grid, (0.6, 0.4))
