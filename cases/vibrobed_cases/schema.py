@@ -194,7 +194,8 @@ SCHEMA: dict[str, Section] = {
         "restitution": Key(NUM, None, "coefficient of restitution (default: particles.restitution)",
                            "-", gt=0, max=1),
         "friction": Key(NUM, 0.5, "particle-particle friction coefficient", "-", min=0),
-        "wall_friction": Key(NUM, 0.0, "particle-wall friction coefficient", "-", min=0),
+        "wall_friction": Key(NUM, 0.5, "particle-wall friction coefficient (front, back and "
+                              "side walls; 0 lets a fluidized slab slosh)", "-", min=0),
         "rayleigh_fraction": Key(NUM, 0.2, "largest DEM time step / Rayleigh time of a parcel "
                                  "(also the solver's guard)", "-", gt=0, max=0.5),
         "coupling_interval": Key((int,), 50, "DEM steps per CFD step", "-", min=1),

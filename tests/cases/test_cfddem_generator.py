@@ -229,7 +229,7 @@ def test_cfddem_tutorial_regenerates_without_difference():
     assert d["dt"] == pytest.approx(1e-5, rel=1e-12) and d["cfd_dt"] == pytest.approx(5e-4)
     assert r["frame_interval"] == pytest.approx(0.025) and r["period"] == pytest.approx(0.2)
     assert r["Gamma"] == pytest.approx(0.805, abs=1e-3) and r["cells"] == [10, 20, 1]
-    assert r["Umf"] == pytest.approx(0.1026) and r["Umf_source"] == "measured value"
+    assert r["Umf"] == pytest.approx(0.1117) and r["Umf_source"] == "measured value"
     assert r["U_Umf"] == 1.39
 
 
