@@ -143,6 +143,25 @@ def test_divided_void_fraction_conserves_particle_volume(cfddem_run, cells, pass
     assert np.sum(1 - eps) * vcell == pytest.approx(total, rel=1e-9)
 
 
+@pytest.mark.mpi
+def test_divided_void_fraction_on_a_split_column_conserves_volume_without_octree(cfddem_run):
+    """Two ranks that split a column of cells (5 columns, 2.5 per rank): each rank's bounding
+    box then covers the other's particles in that column; every point is decided by the
+    face-plane test of hint, neighbours and bins, none by the octree, and no volume is lost."""
+    _, proc = cfddem_run(CfdDemCase(
+        cells=(5, 13, 4), decompose=(2, 1, 1), random=(120, 4711), integrate=False,
+        void_fraction="divided", end_time=2e-4, write_interval=1e-4, floor=0.0, u_in=0.1),
+        np_=2)
+    assert "convex cells with planar faces: the face-plane test is exact" in proc.stdout
+    total = 120 * math.pi / 6 * 1e-9
+    vols = _logged_volumes(proc.stdout)
+    assert len(vols) == 2
+    for v, mapped in vols:
+        assert mapped == pytest.approx(total, rel=1e-12)
+    searches = re.search(r"particle search: (\d+) points needed the octree", proc.stdout)
+    assert searches and int(searches.group(1)) == 0
+
+
 def test_centre_void_fraction_loses_volume_outside_but_conserves_inside(cfddem_run):
     case, proc = cfddem_run(CfdDemCase(
         random=(300, 4711), integrate=False, void_fraction="centre",

@@ -534,6 +534,10 @@ void Foam::cfdDemCoupling::printTimings() const
          + t.wall("forces")
         << endl;
     timers_.print(Info, "CFD-DEM timer");
+    label nTree = voidFraction_->nTreeSearches();
+    reduce(nTree, sumOp<label>());
+    Info<< "CFD-DEM particle search: " << nTree << " points needed the "
+        << "octree (the face-plane test could not decide)" << endl;
     const cfdDem::liggghtsBridge& d = dem_();
     const double other =
         d.loopTime(0) - d.loopTime(1) - d.loopTime(2) - d.loopTime(3)

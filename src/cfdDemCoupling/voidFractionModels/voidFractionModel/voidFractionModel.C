@@ -5,6 +5,8 @@
 \*---------------------------------------------------------------------------*/
 
 #include "voidFractionModel.H"
+#include "indexedOctree.H"
+#include "treeDataCell.H"
 
 namespace Foam
 {
@@ -24,7 +26,9 @@ Foam::cfdDem::voidFractionModel::voidFractionModel
 :
     dict_(dict),
     mesh_(mesh),
-    bounds_(mesh.points(), false)
+    bounds_(mesh.points(), false),
+    planeTestExact_(false),
+    nTreeSearches_(0)
 {
     // tolerance for points on the outer faces
     bounds_.inflate(1e-9);
@@ -62,10 +66,48 @@ Foam::cfdDem::voidFractionModel::voidFractionModel
         }
     }
 
+    // is the plane test exact: every cell convex, every face planar?
+    const faceList& faces = mesh_.faces();
+    const pointField& pts = mesh_.points();
+    const labelListList& cellPoints = mesh_.cellPoints();
+    planeTestExact_ = true;
+    forAll(cells, c)
+    {
+        const boundBox cellBox(pts, cellPoints[c], false);
+        const scalar tol = 1e-8*mag(cellBox.span());
+        label k = planeStart_[c];
+        for (const label f : cells[c])
+        {
+            for (const label pt : cellPoints[c])
+            {
+                if (planeD_[k] - (planeN_[k] & pts[pt]) < -tol)
+                {
+                    planeTestExact_ = false;
+                }
+            }
+            for (const label pt : faces[f])
+            {
+                if (mag(planeD_[k] - (planeN_[k] & pts[pt])) > tol)
+                {
+                    planeTestExact_ = false;
+                }
+            }
+            ++k;
+        }
+    }
+    buildBins();
+    Info<< "Particle search: hint cell, its neighbours, then "
+        << nBins_ << " bins"
+        << (
+               returnReduce(planeTestExact_, andOp<bool>())
+             ? "; convex cells with planar faces: the face-plane test is exact"
+             : "; then the octree where the face-plane test cannot decide"
+           )
+        << endl;
+
     // face neighbours, then the other cells sharing a point: a sub-point
     // within a particle radius of its centre lies in one of them
     const labelListList& cellCells = mesh_.cellCells();
-    const labelListList& cellPoints = mesh_.cellPoints();
     const labelListList& pointCells = mesh_.pointCells();
     nearCells_.setSize(mesh_.nCells());
     forAll(nearCells_, c)
@@ -82,6 +124,67 @@ Foam::cfdDem::voidFractionModel::voidFractionModel
             }
         }
         nearCells_[c].transfer(near);
+    }
+}
+
+
+void Foam::cfdDem::voidFractionModel::buildBins()
+{
+    // about one cell per bin: a uniform grid over this rank's bounds, each
+    // bin listing the cells whose bounding box overlaps it
+    const label nCells = mesh_.nCells();
+    const vector span = bounds_.span();
+    scalar h = GREAT;
+    if (nCells > 0)
+    {
+        h = 0;
+        const scalarField& V = mesh_.cellVolumes();
+        for (const scalar v : V) h += v;
+        h = Foam::cbrt(h/nCells);
+    }
+    for (direction d = 0; d < 3; ++d)
+    {
+        nBins_[d] =
+            (nCells > 0) ? max(label(1), label(std::ceil(span[d]/h))) : 1;
+        binSize_[d] = max(span[d]/nBins_[d], VSMALL);
+    }
+
+    const pointField& pts = mesh_.points();
+    const labelListList& cellPoints = mesh_.cellPoints();
+    List<Vector<label>> lo(nCells), hi(nCells);
+    labelList count(nBins_.x()*nBins_.y()*nBins_.z(), 0);
+    for (label c = 0; c < nCells; ++c)
+    {
+        const boundBox cellBox(pts, cellPoints[c], false);
+        for (direction d = 0; d < 3; ++d)
+        {
+            lo[c][d] = binCoord(cellBox.min()[d], d);
+            hi[c][d] = binCoord(cellBox.max()[d], d);
+        }
+        for (label k = lo[c].z(); k <= hi[c].z(); ++k)
+        for (label j = lo[c].y(); j <= hi[c].y(); ++j)
+        for (label i = lo[c].x(); i <= hi[c].x(); ++i)
+        {
+            ++count[i + nBins_.x()*(j + nBins_.y()*k)];
+        }
+    }
+    binStart_.setSize(count.size() + 1);
+    binStart_[0] = 0;
+    forAll(count, b)
+    {
+        binStart_[b + 1] = binStart_[b] + count[b];
+    }
+    binCells_.setSize(binStart_.last());
+    count = 0;
+    for (label c = 0; c < nCells; ++c)
+    {
+        for (label k = lo[c].z(); k <= hi[c].z(); ++k)
+        for (label j = lo[c].y(); j <= hi[c].y(); ++j)
+        for (label i = lo[c].x(); i <= hi[c].x(); ++i)
+        {
+            const label b = i + nBins_.x()*(j + nBins_.y()*k);
+            binCells_[binStart_[b] + count[b]++] = c;
+        }
     }
 }
 
@@ -137,7 +240,26 @@ Foam::label Foam::cfdDem::voidFractionModel::locate
             }
         }
     }
-    return mesh_.findCell(p, polyMesh::FACE_DIAG_TRIS);
+    // the bins: a point of another rank inside this rank's bounding box (a
+    // decomposition that does not split between whole columns) has no
+    // candidate there, or fails their plane tests, in O(1)
+    const label b = binIndex(p);
+    for (label k = binStart_[b]; k < binStart_[b + 1]; ++k)
+    {
+        if (sphereInCell(p, 0, binCells_[k]))
+        {
+            return binCells_[k];
+        }
+    }
+    if (planeTestExact_)
+    {
+        return -1;
+    }
+    // cells the plane test cannot decide (non-convex or warped): the
+    // octree, not polyMesh::findCell, which with FACE_DIAG_TRIS scans every
+    // cell centre and then every cell
+    ++nTreeSearches_;
+    return mesh_.cellTree().findInside(p);
 }
 
 

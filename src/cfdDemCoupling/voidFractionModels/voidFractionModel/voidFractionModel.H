@@ -15,8 +15,14 @@ Description
 
     The base class also finds the cell holding a point: per cell the face
     planes (outward unit normal and offset) and the cells sharing a face or
-    a point with it are built once (the mesh is static); a point is tried in
-    its hint cell, then in those neighbours, then with the mesh octree.
+    a point with it are built once (the mesh is static), with a uniform grid
+    of bins over the rank's bounding box (about one cell per bin).  A point
+    is tried in its hint cell, then in those neighbours, then in the cells
+    of its bin.  When every cell is convex with planar faces (blockMesh
+    hexahedra) the face-plane test is exact and a point no candidate holds
+    lies on another rank; otherwise the mesh octree decides.  Each test
+    costs O(1), also for the particles of another rank that lie inside this
+    rank's bounding box, as where a decomposition splits a column of cells.
 
 Usage
     constant/couplingProperties:
@@ -43,6 +49,7 @@ SourceFiles
 #include "runTimeSelectionTables.H"
 #include "autoPtr.H"
 #include "boundBox.H"
+#include <cmath>
 
 namespace Foam
 {
@@ -73,8 +80,39 @@ protected:
     //  candidates tried before the octree
     labelListList nearCells_;
 
+    //- Is every cell convex with planar faces?  Then the face-plane test
+    //  decides inside/outside exactly and the octree is never needed
+    bool planeTestExact_;
+
+    //- Uniform bins over bounds_ (about one cell each): per bin, in
+    //  compressed rows, the cells whose bounding box overlaps it
+    Vector<label> nBins_;
+    vector binSize_;
+    labelList binStart_;
+    labelList binCells_;
+
+    //- Points that needed the octree (neither the hint nor its neighbours)
+    mutable label nTreeSearches_;
+
     //- Cell holding p, trying hint and its neighbours first; -1 if not here
     label locate(const point& p, const label hint) const;
+
+    //- Fill the bins (constructor)
+    void buildBins();
+
+    //- Bin coordinate of x along direction d, clamped to the grid
+    label binCoord(const scalar x, const direction d) const
+    {
+        const label i = label(std::floor((x - bounds_.min()[d])/binSize_[d]));
+        return min(max(i, label(0)), nBins_[d] - 1);
+    }
+
+    //- Bin holding p
+    label binIndex(const point& p) const
+    {
+        return binCoord(p.x(), 0)
+          + nBins_.x()*(binCoord(p.y(), 1) + nBins_.y()*binCoord(p.z(), 2));
+    }
 
     //- Does the sphere (p, r) lie inside the (convex) cell c?
     bool sphereInCell(const point& p, const scalar r, const label c) const
@@ -112,6 +150,12 @@ public:
     );
 
     virtual ~voidFractionModel() = default;
+
+    //- Points located with the octree so far on this rank
+    label nTreeSearches() const
+    {
+        return nTreeSearches_;
+    }
 
     //- Cell of each particle centre on this rank (-1 elsewhere); the
     //  cells of the previous call (by particle tag) are the search hints
