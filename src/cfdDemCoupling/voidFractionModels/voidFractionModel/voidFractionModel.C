@@ -33,10 +33,9 @@ Foam::cfdDem::voidFractionModel::voidFractionModel
     // tolerance for points on the outer faces
     bounds_.inflate(1e-9);
 
-    // build the search data on every rank now: tetBasePtIs() is collective,
-    // and later only the ranks that hold a particle search
+    // tetBasePtIs() is collective, and later only the ranks that hold a
+    // particle search: build it on every rank now
     (void)mesh_.tetBasePtIs();
-    (void)mesh_.cellTree();
 
     // face planes per cell (the mesh is static): the inside test of every
     // particle and sub-point reads these instead of recomputing normals
@@ -96,6 +95,11 @@ Foam::cfdDem::voidFractionModel::voidFractionModel
         }
     }
     buildBins();
+    if (!planeTestExact_)
+    {
+        // the octree only where the plane test cannot decide
+        (void)mesh_.cellTree();
+    }
     Info<< "Particle search: hint cell, its neighbours, then "
         << nBins_ << " bins"
         << (
