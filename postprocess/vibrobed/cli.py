@@ -4,7 +4,7 @@
     vibrobed correlate <source> --frequency F --output DIR          r(2T), r(T) in the bed window
     vibrobed bubbles   <source> --output DIR                        D_b, u_b, lambda_H, lambda_V
     vibrobed theory    --Db 0.02 [--eps 0.63] [--h1c H] [--table1]  docs/physics.md §4 model
-    vibrobed plot      frictional|sweep|rt|histogram ...            figures from files
+    vibrobed plot      frictional|sweep|lags|rt|histogram ...       figures from files
     vibrobed report    DIR... --output report.md                    Markdown summary
 
 Exit codes: 0 success, 1 bad input data (one-line message, no traceback),
@@ -341,6 +341,48 @@ def sweep_points(path: Path, parameter: str, lags: list[str]) -> list[dict[str, 
     return [point]
 
 
+REPEAT_FLOOR = 0.1
+
+
+def lag_points(path: Path) -> dict[str, Any]:
+    """r and fluctuation r of one analysis folder at each of its lags, in periods, ordered."""
+    summary = load_summary(path)
+    correlation = summary.get("correlation") or {}
+    period = correlation.get("period")
+    stats = correlation.get("r") or {}
+    if not period or len(stats) < 2:
+        raise VibrobedError(f"{path}: r at {len(stats)} lag(s); a lag scan needs several, e.g. "
+                            "'vibrobed correlate ... --lags 0.5 1 1.5 2 3 4'")
+    fluctuation = correlation.get("r_fluctuation") or {}
+    keys = sorted(stats, key=lambda key: stats[key]["lag"])
+    return {"label": summary.get("name") or Path(path).name, "source": str(path),
+            "period": period, "lags": [stats[key]["lag"] / period for key in keys],
+            "r_mean": [stats[key].get("mean") for key in keys], "r_sd": [stats[key].get("sd") for key in keys],
+            "rf_mean": [(fluctuation.get(key) or {}).get("mean") for key in keys],
+            "rf_sd": [(fluctuation.get(key) or {}).get("sd") for key in keys]}
+
+
+def repeat_lag(lags: list[float], values: list[float | None], tolerance: float = 0.02,
+               floor: float = REPEAT_FLOOR) -> int | None:
+    """Index of the lag after which a pattern repeats best: the largest value after the first
+    trough of the (auto)correlation against lag (short lags always correlate, the same voids
+    barely moved), the shortest such lag when several are within ``tolerance`` of it (a lattice
+    repeating every 2T also repeats every 4T). None without a trough, or when the value after
+    it stays below ``floor`` (about the scatter of r between the pairs of a chaotic bed)."""
+    defined = [k for k, value in enumerate(values) if value is not None]
+    # r = 1 at lag 0 comes first: a bed that decorrelates before the first lag scanned has its trough there.
+    series = [1.0] + [values[k] for k in defined]
+    trough = next((defined[i - 1] for i in range(1, len(series) - 1)
+                   if series[i] <= series[i - 1] and series[i] < series[i + 1]), None)
+    if trough is None:
+        return None
+    after = [k for k in defined if lags[k] > lags[trough]]
+    best = max(values[k] for k in after)
+    if best < floor:
+        return None
+    return min((k for k in after if values[k] >= best - tolerance), key=lambda k: lags[k])
+
+
 def cmd_plot(args: argparse.Namespace) -> int:
     output = refuse_existing_file(args.output, args.overwrite)
     data_path = output.with_suffix(".json")
@@ -366,6 +408,30 @@ def cmd_plot(args: argparse.Namespace) -> int:
         print(f"r({lags[0]}) peaks at {args.parameter} = {peak['parameter']:g} (r = {peak['r']:.3g}){edge}")
         write_csv(output.with_suffix(".csv"), points)
         write_json(data_path, {"parameter": args.parameter, "lags": lags, "peak": peak, "points": points})
+    elif args.figure == "lags":
+        runs = [lag_points(path) for path in args.inputs]
+        labels = [run["label"] for run in runs]
+        for run in runs:
+            if labels.count(run["label"]) > 1:
+                run["label"] = run["source"]
+        rows = []
+        for run in runs:
+            k = repeat_lag(run["lags"], run["rf_mean"])
+            run["repeat"] = None if k is None else {
+                "lag": run["lags"][k], "seconds": run["lags"][k] * run["period"],
+                "frequency": 1.0 / (run["lags"][k] * run["period"]), "r_fluctuation": run["rf_mean"][k]}
+            repeat = run["repeat"]
+            said = (("no repeat found over the lags scanned (the fluctuation r does not rise above "
+                     f"{REPEAT_FLOOR:g} after its first trough)") if repeat is None else
+                    f"repeats best after {repeat['lag']:.4g} T = {repeat['seconds']:.4g} s "
+                    f"({repeat['frequency']:.3g} Hz, fluctuation r {repeat['r_fluctuation']:.3g})")
+            print(f"{run['label']}: {said}")
+            rows += [{"run": run["label"], "lag_T": lag, "r_mean": m, "r_sd": sd, "rf_mean": fm, "rf_sd": fsd}
+                     for lag, m, sd, fm, fsd in zip(run["lags"], run["r_mean"], run["r_sd"], run["rf_mean"],
+                                                    run["rf_sd"])]
+        plots.lag_scan({run["label"]: run for run in runs}, output)
+        write_csv(output.with_suffix(".csv"), rows)
+        write_json(data_path, {"runs": runs})
     elif args.figure == "rt":
         summary = load_summary(args.inputs[0])
         csv_path = Path(summary["_path"]).parent / "correlation.csv"
@@ -457,10 +523,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true", help="allow replacing an existing --json file")
     p.set_defaults(handler=cmd_theory)
 
-    p = sub.add_parser("plot", help="figures from files (frictional curves, sweeps, r(t), histogram)",
+    p = sub.add_parser("plot", help="figures from files (frictional curves, sweeps, lag scans, r(t), histogram)",
                        description="frictional: frictionalCurves CSV files (Fig. 6G); sweep: analysis folders "
-                                   "and earlier sweep JSON files (Fig. 3); rt: one analysis folder; histogram: one analysis folder.")
-    p.add_argument("figure", choices=["frictional", "sweep", "rt", "histogram"])
+                                   "and earlier sweep JSON files (Fig. 3); lags: analysis folders correlated at "
+                                   "several lags (r against the lag, and after which lag each bed repeats); "
+                                   "rt: one analysis folder; histogram: one analysis folder.")
+    p.add_argument("figure", choices=["frictional", "sweep", "lags", "rt", "histogram"])
     p.add_argument("inputs", nargs="+", type=Path, help="CSV files, analysis folders or (sweep) earlier sweep JSON")
     p.add_argument("--output", "-o", type=Path, required=True, help="PNG to write (JSON beside it)")
     p.add_argument("--parameter", help="sweep: parameter name in the summaries (e.g. frequency)")

@@ -5,6 +5,7 @@
   (the paper's Fig. 2B);
 - r(t) for lags 2T and T, and the fluctuation r beside it;
 - r against a swept parameter (Fig. 3);
+- r against the lag of several runs (how long a bed remembers its pattern: vibrated against free);
 - frictional pressure curves P_f(alpha) from ``frictionalCurves`` CSV files (Fig. 6G);
 - bubble-size histogram.
 
@@ -34,6 +35,11 @@ def _figure(width: float, height: float):
     figure = Figure(figsize=(width, height), dpi=120)
     FigureCanvasAgg(figure)
     return figure
+
+
+def _as_floats(values: Sequence[float | None]) -> np.ndarray:
+    """Values as floats, NaN where undefined (None): matplotlib leaves gaps there."""
+    return np.asarray([np.nan if value is None else value for value in values], dtype=float)
 
 
 def _save(figure, path: Path) -> Path:
@@ -148,13 +154,34 @@ def sweep(parameter: Sequence[float], series: dict[str, tuple[Sequence[float], S
     low = 0.0
     for label, (r_mean, r_sd) in series.items():
         y = np.asarray(r_mean, dtype=float)[order]
-        err = np.asarray([np.nan if s is None else s for s in r_sd], dtype=float)[order]
+        err = _as_floats(r_sd)[order]
         ax.errorbar(x, y, yerr=np.nan_to_num(err), marker="o", capsize=3, label=label)
         low = min(low, float(np.nanmin(y - np.nan_to_num(err))))
     ax.axhline(0.0, color="0.6", linewidth=0.6)
     ax.set_xlabel(parameter_label)
     ax.set_ylabel("correlation coefficient r")
     ax.set_ylim(min(0.0, np.floor(low * 10) / 10), 1.05)
+    ax.legend(fontsize=7)
+    figure.tight_layout()
+    return _save(figure, path)
+
+
+def lag_scan(runs: dict[str, dict[str, Sequence[float]]], path: Path) -> Path:
+    """Mean r (± sd, shaded) and the fluctuation r (dashed) against the lag in periods, one
+    colour per run; ``runs`` maps a label to its ``lags`` [T], ``r_mean``, ``r_sd`` and
+    ``rf_mean`` (None where a lag had no defined pair)."""
+    figure = _figure(5.5, 3.4)
+    ax = figure.subplots()
+    for index, (label, run) in enumerate(runs.items()):
+        lags, mean, sd, fluctuation = (_as_floats(run[key]) for key in ("lags", "r_mean", "r_sd", "rf_mean"))
+        colour = f"C{index}"
+        ax.plot(lags, mean, marker="o", ms=3, color=colour, label=f"{label}: r")
+        ax.fill_between(lags, mean - np.nan_to_num(sd), mean + np.nan_to_num(sd), color=colour, alpha=0.15)
+        ax.plot(lags, fluctuation, ls="--", color=colour, label=f"{label}: fluctuation r")
+    ax.axhline(0.0, color="0.6", linewidth=0.6)
+    ax.set_xlabel("lag [periods T = 1/f of each run's forcing or frame clock]")
+    ax.set_ylabel("Pearson r")
+    ax.set_ylim(-0.5, 1.05)
     ax.legend(fontsize=7)
     figure.tight_layout()
     return _save(figure, path)

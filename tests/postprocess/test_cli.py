@@ -119,6 +119,43 @@ def test_correlate_bubbles_plot_and_report(lattice_case, tmp_path, capsys):
     assert "exists" in capsys.readouterr().err
 
 
+def test_lag_scan_finds_the_repeat_time_whatever_the_assumed_frequency(lattice_case, heaving_case, tmp_path,
+                                                                      capsys):
+    # The lattice repeats every 0.4 s: after 2T at 5 Hz, after 1.6T when its frames are read at 4 Hz
+    # (T = 0.25 s is not a whole number of its 0.02 s frames: those pairs are interpolated).
+    scans = {"f5": ("5", ["0.5", "1", "1.5", "2", "3", "4"]),
+             "f4": ("4", ["0.4", "0.8", "1", "1.2", "1.4", "1.6", "1.8", "2", "3.2"])}
+    for name, (frequency, lags) in scans.items():
+        assert main(["correlate", str(lattice_case), "--frequency", frequency, "--pixel-size", "0.005",
+                     "--spin-up", "0.4", "--time-tolerance", "1e-6", "--interpolate", "--lags", *lags,
+                     "-o", str(tmp_path / name), "-q"]) == 0, capsys.readouterr().err
+    # Independent random bubbles in every frame of a heaving bed: nothing repeats.
+    assert main(["correlate", str(heaving_case), "--frequency", "5", "--pixel-size", str(CELL), "--spin-up", "0.6",
+                 "--lags", "0.5", "1", "1.5", "2", "3", "-o", str(tmp_path / "chaos"), "-q"]) == 0
+    capsys.readouterr()
+    assert main(["plot", "lags", str(tmp_path / "f5"), str(tmp_path / "f4"), str(tmp_path / "chaos"),
+                 "-o", str(tmp_path / "lags.png")]) == 0
+    out = capsys.readouterr().out
+    f5, f4, chaos = json.loads((tmp_path / "lags.json").read_text())["runs"]
+    assert f5["lags"] == pytest.approx([0.5, 1, 1.5, 2, 3, 4]) and f5["rf_mean"][3] > 0.95
+    assert f5["repeat"]["lag"] == pytest.approx(2.0)  # not 4T, where it repeats as well
+    assert f4["repeat"]["lag"] == pytest.approx(1.6)
+    for run in (f5, f4):
+        assert run["repeat"]["frequency"] == pytest.approx(2.5) and run["repeat"]["seconds"] == pytest.approx(0.4)
+    assert chaos["repeat"] is None and max(abs(v) for v in chaos["rf_mean"][1:]) < 0.1
+    assert f5["label"] != f4["label"]  # the same case name twice: told apart by their folders
+    assert "repeats best after 2 T = 0.4 s (2.5 Hz" in out and "repeats best after 1.6 T = 0.4 s" in out
+    assert "heaving: no repeat found" in out
+    assert len((tmp_path / "lags.csv").read_text().splitlines()) == 1 + 6 + 9 + 5
+    assert (tmp_path / "lags.png").stat().st_size > 0
+    # One lag is no scan.
+    assert main(["correlate", str(lattice_case), "--frequency", "5", "--pixel-size", "0.005", "--spin-up", "0.4",
+                 "--lags", "2", "-o", str(tmp_path / "one"), "-q"]) == 0
+    capsys.readouterr()
+    assert main(["plot", "lags", str(tmp_path / "one"), "-o", str(tmp_path / "one.png")]) == 1
+    assert "a lag scan needs several" in capsys.readouterr().err
+
+
 @pytest.fixture(scope="module")
 def heaving_case(tmp_path_factory):
     """Chaotic bubbles in a 0.12 m bed (heaving +-10 mm at 5 Hz, starting 30 mm lower) in a 0.30 m

@@ -80,3 +80,12 @@ def test_series_sweep_and_histogram_files(tmp_path):
     assert _png_size(plots.bubble_size_histogram(edges, np.ones(edges.size - 1, int), tmp_path / "h.png"))[0] > 100
     with pytest.raises(VibrobedError, match="no correlation pairs"):
         plots.correlation_series([], tmp_path / "x.png")
+
+
+def test_lag_scan_draws_runs_with_undefined_lags(tmp_path):
+    runs = {"vibrated": {"lags": [0.5, 1, 2, 4], "r_mean": [-0.2, 0.0, 0.8, 0.77], "r_sd": [0.05, None, 0.06, 0.1],
+                         "rf_mean": [-0.25, -0.1, 0.7, 0.7]},
+            "free": {"lags": [0.5, 1, 2, 4], "r_mean": [-0.2, None, 0.3, 0.05], "r_sd": [0.05, None, 0.1, 0.1],
+                     "rf_mean": [-0.2, None, 0.25, 0.0]}}
+    height, width, _ = _png_size(plots.lag_scan(runs, tmp_path / "lags.png"))
+    assert height > 300 and width > 500
