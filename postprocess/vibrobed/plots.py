@@ -26,6 +26,8 @@ from .errors import VibrobedError
 from .frames import GREY_LEVEL, Frame, Window
 
 FRICTIONAL_COLUMNS = ("alpha", "Pc", "Pf", "PfPrime", "nuf", "muf")
+LEGEND_INSIDE_MAX = 9  # legend entries drawn inside the axes of r(t); more go beside them
+LEGEND_ROWS = 16  # entries per legend column beside the axes
 
 
 def _figure(width: float, height: float):
@@ -112,7 +114,14 @@ def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: fl
     values = np.array([[v for k, v in row.items() if k != "t"] for row in rows], dtype=float)
     lowest = float(np.nanmin(values)) if np.isfinite(values).any() else 0.0
     ax.set_ylim(min(-0.2, lowest - 0.05), 1.05)
-    ax.legend(fontsize=7)
+    entries = len(ax.get_legend_handles_labels()[0])
+    if entries > LEGEND_INSIDE_MAX:
+        # A scan over many lags: the legend goes beside the axes, in columns, the figure widened.
+        columns = -(-entries // LEGEND_ROWS)
+        figure.set_size_inches(6.0 + 1.7 * columns, 3.2)
+        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0), ncol=columns)
+    else:
+        ax.legend(fontsize=7)
     ax.set_title(title, fontsize=8)
     figure.tight_layout()
     return _save(figure, path)

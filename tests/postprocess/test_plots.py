@@ -3,6 +3,8 @@
 License: GPL-3.0-or-later
 """
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -80,6 +82,16 @@ def test_series_sweep_and_histogram_files(tmp_path):
     assert _png_size(plots.bubble_size_histogram(edges, np.ones(edges.size - 1, int), tmp_path / "h.png"))[0] > 100
     with pytest.raises(VibrobedError, match="no correlation pairs"):
         plots.correlation_series([], tmp_path / "x.png")
+
+
+def test_series_of_a_lag_scan_keeps_its_legend_beside_the_axes(tmp_path):
+    lags = [0.25 * k for k in range(1, 19)]
+    rows = [{"t": 0.1 * k, **{f"r_{lag:g}T": 0.5 for lag in lags}, **{f"rf_{lag:g}T": 0.4 for lag in lags}}
+            for k in range(10)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # matplotlib warns when the layout cannot fit the legend
+        height, width, _ = _png_size(plots.correlation_series(rows, tmp_path / "r.png", 0.3))
+    assert width > 1.5 * height * 6.0 / 3.2
 
 
 def test_lag_scan_draws_runs_with_undefined_lags(tmp_path):
