@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import signal
 import sys
 from pathlib import Path
 
@@ -159,7 +160,17 @@ def test_status_and_slurm_dry_run(tmp_path, sweep_file, capsys):
     assert not (tmp_path / "cases" / "slurm" / "sweep.json").exists()
 
 
-def test_ctrl_c_exits_130_and_keeps_finished_cases(tmp_path, sweep_file, capsys):
+@pytest.fixture
+def ctrl_c_raises():
+    """SIGINT raising KeyboardInterrupt, as in a terminal. A test run started in the background
+    of a shell without job control (``nohup ... &``) inherits SIGINT ignored, and Python then
+    installs no handler: a sweep run that way rightly ignores Ctrl-C, which is not under test."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_ctrl_c_exits_130_and_keeps_finished_cases(tmp_path, sweep_file, capsys, ctrl_c_raises):
     # the second case's command sends SIGINT to vibrobed-case (its parent), as Ctrl-C would
     hit = "frequency-4_U_Umf-1.4"
     command = f"{sys.executable} ../../fake.py"
