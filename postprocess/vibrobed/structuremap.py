@@ -255,7 +255,7 @@ def model_lines(points: list[MapPoint], d_b: float | None = None) -> list[dict]:
 
 def draw_map(points: list[MapPoint], lines: list[dict], path: Path, title: str = "") -> Path:
     """Markers at (f, A): colour r(2T), circle = rows, cross = no rows, bubbles per row written beside."""
-    from .plots import _figure, _save
+    from .plots import _as_floats, _figure, _save
 
     figure = _figure(6.0, 4.2)
     ax = figure.subplots()
@@ -263,7 +263,7 @@ def draw_map(points: list[MapPoint], lines: list[dict], path: Path, title: str =
     a = np.array([np.nan if p.amplitude is None else 1000 * p.amplitude for p in points])
     if np.isnan(a).all():
         a = np.zeros_like(f)
-    r = np.array([np.nan if p.r_2T is None else p.r_2T for p in points])
+    r = _as_floats([p.r_2T for p in points])
     rows = np.array([p.rows for p in points])
     scatter = None
     for mask, marker, label in ((rows, "o", "rows"), (~rows, "X", "no rows")):
@@ -357,7 +357,7 @@ def banded_correlation(source, frequency: float, band_height: float, spin_up: fl
 
 def draw_scaleup(profiles: list[dict], path: Path) -> Path:
     """r(2T) (solid) and r(T) (dotted) per band against height above the distributor, a line per case."""
-    from .plots import _figure, _save
+    from .plots import _as_floats, _figure, _save
 
     figure = _figure(5.0, 4.2)
     ax = figure.subplots()
@@ -366,8 +366,8 @@ def draw_scaleup(profiles: list[dict], path: Path) -> Path:
     for profile in profiles:
         colour = next(colours)
         h = np.array([1000 * b["height"] for b in profile["bands"]])
-        r2 = np.array([np.nan if b["r_2T"] is None else b["r_2T"] for b in profile["bands"]])
-        r1 = np.array([np.nan if b["r_1T"] is None else b["r_1T"] for b in profile["bands"]])
+        r2 = _as_floats([b["r_2T"] for b in profile["bands"]])
+        r1 = _as_floats([b["r_1T"] for b in profile["bands"]])
         ax.plot(r2, h, "-o", color=colour, ms=3, label=f"{profile['label']} r(2T)")
         ax.plot(r1, h, ":", color=colour, label=f"{profile['label']} r(T)")
     ax.set_xlabel("correlation coefficient r in the band")
