@@ -12,13 +12,16 @@ Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.
    the bed's structure and not the bed/freeboard contrast of a moving surface;
    'full' keeps the whole frame, a window given by the user is used as it is.
 3. Second pass on the window: correlation (r and the fluctuation r), bubbles,
-   snapshots, and the lateral profile of the upper bed, whose r one and two
-   periods on and lateral shift show whether rows alternate (a lattice).
+   snapshots, the lateral profile of the upper bed, whose r one and two
+   periods on and lateral shift show whether rows alternate (a lattice), and
+   the mean spatial autocorrelation map (:mod:`vibrobed.pattern`), whose peaks
+   give the lattice's spacings without grouping bubbles into rows.
 
 Memory is independent of the run length: the correlator keeps the frames
 within the largest lag, the bubble statistics keep running sums, the snapshot
 strip a handful of frames, the first pass one summed frame and one surface
-height per frame, the row measure one pixel row per frame.
+height per frame, the row measure one pixel row per frame, the pattern one
+summed autocorrelation map.
 
 License: GPL-3.0-or-later
 """
@@ -37,6 +40,7 @@ from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator, pearson_r
 from .errors import VibrobedError
 from .frames import (ROW_BAND, SLOSHING_MODES, BedWindowSettings, Frame, PixelGrid, Window, bed_surface_height,
                      bed_window, lateral_profile, row_band, surface_mode_amplitudes)
+from .pattern import PatternAutocorrelation
 from .report import SUMMARY_NAME, write_csv, write_json
 from .sources import FrameSource
 
@@ -274,6 +278,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     picker = _SnapshotPicker(settings.snapshots if settings.bubbles else 0,
                              None if period is None else 0.5 * period, settings.spin_up)
     profiles: list[Frame] = []  # lateral profiles of the upper bed (lateral_rows_summary)
+    pattern = PatternAutocorrelation(settings.spin_up)
     frames_read = 0
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
                     leave=False)
@@ -291,6 +296,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                 surface = float(first.surfaces[frames_read]) if window.mode == "bed" else None
             frames_read += 1
             frame = full if window.is_whole else full.cropped(window)
+            pattern.push(frame)
             if correlator is not None:
                 correlator.push(frame)
                 profiles.append(lateral_profile(frame))
@@ -344,6 +350,11 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         plots.correlation_series(rows, output / "correlation.png", settings.spin_up,
                                  f"{name} ({window.mode} window)".strip())
         summary["figures"].append("correlation.png")
+    summary["pattern"] = pattern.spacing().as_dict()
+    if pattern.frames:
+        plots.pattern_map(pattern.mean(), window.grid.pixel_size, summary["pattern"], output / "pattern.png",
+                          f"{name} ({window.mode} window)".strip())
+        summary["figures"].append("pattern.png")
     if statistics:
         results = [s.summary() for s in statistics]
         primary = results[0]

@@ -4,11 +4,17 @@ Per frame
 - gas mask: gas fraction 1 - alpha_s above a threshold (0.7/0.8/0.85 are all in
   the literature), or for camera images a grey level (given, or Otsu's);
 - connected regions (8-connectivity, opencv); regions touching the distributor
-  (bottom edge of the window) or the top edge of the window are dropped, and so
-  are tiny ones.  With a window reaching into the freeboard, the gas touching the
-  top edge is the freeboard and the bubbles erupting into it; with the bed window
-  (top below the lowest bed surface) it is the bubbles the window cuts, whose
-  size is unknown, exactly as at the distributor edge;
+  (starting in the bottom rows of the window) or the top edge of the window are
+  dropped, and so are tiny ones.  With a window reaching into the freeboard, the
+  gas touching the top edge is the freeboard and the bubbles erupting into it;
+  with the bed window (top below the lowest bed surface) it is the bubbles the
+  window cuts, whose size is unknown, exactly as at the distributor edge.  The
+  distributor edge is a band, not one row: in a vibrated bed the gas gap the
+  distributor feeds under the lifted bed is often one interpolated row above the
+  bottom of the window;
+- gas layers: regions far wider than high (the gaps and the horizontal gas
+  layers a vibrated bed holds low down, where bubbles have not yet formed) are
+  not bubbles; they are dropped and counted apart;
 - D_b = sqrt(4 A_b / pi) from the region area A_b, centroid (x, y);
 - rows: bubbles sorted by height, a new row where the height gap exceeds half
   the median diameter; lambda_H = centre distance of horizontal neighbours in a
@@ -49,6 +55,16 @@ class DetectionSettings:
     min_diameter_pixels: float = 3.0  # smaller regions are noise, not bubbles
     drop_touching_distributor: bool = True
     drop_touching_free_surface: bool = True
+    # a region whose lowest pixel lies in this many rows at the bottom of the window touches the distributor
+    distributor_band_pixels: int = 2
+    # a region at least this many times wider than high is a gas layer, not a bubble (None: keep them)
+    layer_aspect: float | None = 3.0
+
+    def __post_init__(self) -> None:
+        if self.distributor_band_pixels < 1:
+            raise VibrobedError(f"distributor band of {self.distributor_band_pixels} pixel rows: at least 1 is needed")
+        if self.layer_aspect is not None and self.layer_aspect <= 1.0:
+            raise VibrobedError(f"gas-layer aspect ratio {self.layer_aspect:g}: must exceed 1 (a round bubble is 1)")
 
 
 @dataclass(frozen=True)
@@ -62,6 +78,7 @@ class Detections:
     diameter: np.ndarray
     labels: np.ndarray | None  # label image of the kept bubbles (0 = none), if asked
     free_surface_height: float | None  # median height of the freeboard's lower edge
+    layers: int = 0  # gas layers dropped (regions far wider than high)
 
     def __len__(self) -> int:
         return int(self.x.size)
@@ -90,6 +107,7 @@ def detect_bubbles(frame: Frame, settings: DetectionSettings, keep_labels: bool 
     count, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8, ltype=cv2.CV_32S)
     ny, nx = labels.shape
     bottom, height, area = stats[:, cv2.CC_STAT_TOP], stats[:, cv2.CC_STAT_HEIGHT], stats[:, cv2.CC_STAT_AREA]
+    width = stats[:, cv2.CC_STAT_WIDTH]
     touches_top = bottom + height >= ny  # our row ny-1 is the top of the window
     touches_top[0] = False  # label 0 is the particles
     free_surface = None
@@ -107,7 +125,12 @@ def detect_bubbles(frame: Frame, settings: DetectionSettings, keep_labels: bool 
     if settings.drop_touching_free_surface:
         keep &= ~touches_top
     if settings.drop_touching_distributor:
-        keep &= bottom > 0
+        keep &= bottom >= settings.distributor_band_pixels
+    layers = 0
+    if settings.layer_aspect is not None:
+        flat = keep & (width >= settings.layer_aspect * height)
+        layers = int(flat.sum())
+        keep &= ~flat
     kept = np.flatnonzero(keep)
     areas = area[kept] * frame.grid.pixel_area
     kept_labels = None
@@ -123,6 +146,7 @@ def detect_bubbles(frame: Frame, settings: DetectionSettings, keep_labels: bool 
         diameter=np.sqrt(4.0 * areas / np.pi),
         labels=kept_labels,
         free_surface_height=free_surface,
+        layers=layers,
     )
 
 
@@ -310,6 +334,7 @@ class BubbleStatistics:
         self.lambda_v = RunningStats()
         self.per_row = RunningStats()
         self.per_frame = RunningStats()
+        self.layers_per_frame = RunningStats()
         self.free_surface = RunningStats()
         self.histogram_edges = np.arange(0.0, histogram_max_diameter + pixel_size, pixel_size)
         self.histogram = np.zeros(self.histogram_edges.size - 1, dtype=np.int64)
@@ -326,6 +351,7 @@ class BubbleStatistics:
         self.tracker.update(found)
         self.diameter.add(found.diameter)
         self.per_frame.add(np.array([len(found)]))
+        self.layers_per_frame.add(np.array([found.layers]))
         surface = found.free_surface_height if surface_height is None else surface_height
         if surface is not None:
             self.free_surface.add(np.array([surface]))
@@ -352,6 +378,7 @@ class BubbleStatistics:
             "lambda_V": self.lambda_v.as_dict(),
             "bubbles_per_row": self.per_row.as_dict(),
             "bubbles_per_frame": self.per_frame.as_dict(),
+            "gas_layers_per_frame": self.layers_per_frame.as_dict(),
             "free_surface_height": self.free_surface.as_dict(),
             "tracks": len(self.tracker.rise_velocities),
             "histogram": {

@@ -116,6 +116,12 @@ def _add_bubble_arguments(parser: argparse.ArgumentParser) -> None:
                        help="further thresholds reported for sensitivity (default 0.7 0.8 0.85)")
     group.add_argument("--min-diameter-pixels", type=float, default=3.0,
                        help="drop regions with a smaller equivalent diameter (default 3 pixels)")
+    group.add_argument("--distributor-band-pixels", type=int, default=2,
+                       help="regions starting in this many bottom rows of the window touch the distributor and "
+                            "are dropped (default 2)")
+    group.add_argument("--layer-aspect", type=float, default=3.0,
+                       help="regions at least this many times wider than high are gas layers, dropped and "
+                            "counted apart (default 3; 0 keeps them as bubbles)")
     group.add_argument("--grey-level", type=float, help="camera: grey level of bubbles (default: Otsu per frame)")
     group.add_argument("--dark-bubbles", action="store_true", help="camera: bubbles are darker than the bed")
     group.add_argument("--eps", type=float, default=0.63, help="bed solids fraction for the model columns")
@@ -153,7 +159,9 @@ def _settings(args: argparse.Namespace, correlate: bool, bubbles: bool, frequenc
         settings.thresholds = (primary, *others)
         settings.detection = DetectionSettings(gas_threshold=primary, grey_level=args.grey_level,
                                                dark_bubbles=args.dark_bubbles,
-                                               min_diameter_pixels=args.min_diameter_pixels)
+                                               min_diameter_pixels=args.min_diameter_pixels,
+                                               distributor_band_pixels=args.distributor_band_pixels,
+                                               layer_aspect=args.layer_aspect or None)
         settings.eps_s = args.eps
         settings.snapshots = args.snapshots
     return settings
@@ -239,6 +247,16 @@ def _print_summary(summary: dict) -> None:
             line += (f"; spacing {rows['wavelength'] * 1000:.3g} mm, shifted {rows['shift_1T'] * 1000:.3g} mm one "
                      f"period on ({rows['shift_over_wavelength']:.2f} spacing; a lattice: 0.5)")
         print(line)
+    pattern = summary.get("pattern")
+    if pattern and pattern.get("frames"):
+        mm = lambda v: "none" if v is None else f"{v * 1000:.3g} mm"
+        line = (f"  pattern (autocorrelation of {pattern['frames']} frames): same-row peak {mm(pattern['lambda_h'])}, "
+                f"nearest row {mm(pattern['lambda_v'])}")
+        if pattern["row_peak"] is not None:
+            line += f" (peak {pattern['row_peak']:.2f}"
+            line += ")" if pattern["row_shift"] is None else (
+                f", shifted {pattern['row_shift']:.2f} lambda_H; triangular 0.5, aligned 0)")
+        print(line)
     for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r")):
         for label, stat in correlation.get(key, {}).items():
             undefined = stat.get("undefined_after_spin_up", 0)
@@ -257,6 +275,9 @@ def _print_summary(summary: dict) -> None:
         print(line)
         print(f"  lambda_H = {_fmt(b['lambda_H'], 1000, ' mm')}, lambda_V = {_fmt(b['lambda_V'], 1000, ' mm')}, "
               f"bubbles/row = {_fmt(b['bubbles_per_row'])}")
+        layers = b.get("gas_layers_per_frame") or {}
+        print(f"  bubbles/frame = {_fmt(b['bubbles_per_frame'])}; gas layers/frame (not counted as bubbles) = "
+              f"{_fmt(layers)}")
         for s in summary.get("sensitivity", []):
             print(f"  threshold {s['gas_threshold']:g}: D_b = {_fmt(s['D_b'], 1000, ' mm')}")
 

@@ -269,3 +269,39 @@ def bubble_size_histogram(edges: Sequence[float], counts: Sequence[int], path: P
     ax.set_title(title, fontsize=8)
     figure.tight_layout()
     return _save(figure, path)
+
+
+def pattern_map(mean: np.ndarray, pixel_size: float, spacing: dict, path: Path, title: str = "") -> Path:
+    """The mean autocorrelation map of the frames (vibrobed.pattern) over lateral offset dx and
+    height offset dy, both signs (the map is point-symmetric), with the same-row and nearest-row
+    peaks marked: a triangular lattice shows its neighbours at (+-lambda_H, 0) and
+    (+-lambda_H / 2, +-lambda_V), chaos only the central peak."""
+    ny, width = mean.shape
+    centre = (width - 1) // 2
+    full = np.concatenate([mean[:0:-1, ::-1], mean], axis=0)  # dy from -(ny-1) to ny-1
+    half_x, half_y = 1000 * centre * pixel_size, 1000 * (ny - 1) * pixel_size
+    figure = _figure(5.6, 4.0)
+    ax = figure.subplots()
+    image = ax.imshow(full, origin="lower", cmap="RdBu_r", vmin=-1.0, vmax=1.0, interpolation="nearest",
+                      extent=(-half_x, half_x, -half_y, half_y))
+    figure.colorbar(image, ax=ax, label="autocorrelation of the row deviation")
+    marks = []
+    if spacing.get("lambda_h") is not None:
+        h = 1000 * spacing["lambda_h"]
+        marks.append(([-h, h], [0.0, 0.0], f"same row: $\\lambda_H$ = {h:.0f} mm"))
+    if spacing.get("lambda_v") is not None:
+        v = 1000 * spacing["lambda_v"]
+        dx = (spacing.get("row_shift") or 0.0) * (1000 * spacing["lambda_h"] if spacing.get("lambda_h") else 0.0)
+        shift = "" if spacing.get("row_shift") is None else f", shift {spacing['row_shift']:.2f} $\\lambda_H$"
+        marks.append(([-dx, dx, -dx, dx], [v, v, -v, -v], f"nearest row: $\\lambda_V$ = {v:.0f} mm{shift}"))
+    for (xs, ys, label), marker in zip(marks, ("o", "s")):
+        ax.plot(xs, ys, marker, mfc="none", mec="k", ms=9, mew=1.4, ls="none", label=label)
+    if marks:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, frameon=False)
+    else:
+        ax.text(0.02, 0.97, "no side peak: no lattice", transform=ax.transAxes, va="top", fontsize=8)
+    ax.set_xlabel("lateral offset dx [mm]")
+    ax.set_ylabel("height offset dy [mm]")
+    ax.set_title(title, fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)

@@ -95,6 +95,19 @@ def test_rows_of_chaotic_bubbles_do_not_alternate_and_a_bed_without_bubbles_has_
     assert flat["wavelength"] is None and flat["shift_1T"] is None
 
 
+def test_lattice_spacings_from_the_pattern_in_a_heaving_bed_and_none_for_chaos(tmp_path):
+    lattice = Lattice(bed_height=GRID.y1)
+    pattern = _analyse(_source(lattice_centres(GRID, lattice)), tmp_path, "bed")["pattern"]
+    print(f"lattice pattern: {pattern}")
+    assert pattern["lambda_h"] == pytest.approx(lattice.lambda_h, abs=GRID.pixel_size)
+    assert pattern["lambda_v"] == pytest.approx(lattice.lambda_v, abs=GRID.pixel_size)
+    assert pattern["row_shift"] == pytest.approx(0.5, abs=0.05)
+    chaotic = _analyse(_source(random_centres(GRID, BED, bubbles=8)), tmp_path / "chaotic", "bed")["pattern"]
+    assert chaotic["frames"] > 50 and chaotic["lambda_v"] is None and chaotic["lambda_h"] is None
+    flat = _analyse(_source(), tmp_path / "flat", "bed")
+    assert flat["pattern"]["frames"] == 0 and "pattern.png" not in flat["figures"]
+
+
 @pytest.mark.parametrize("mode", [1, 2])
 def test_a_sloshing_surface_is_flagged(tmp_path, mode):
     # The surface sloshes at f/2 with a gas pocket under its lowest point: the bed window then

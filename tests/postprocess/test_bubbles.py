@@ -15,6 +15,7 @@ from vibrobed.bubbles import (
     row_spacings,
     table1_row,
 )
+from vibrobed.errors import VibrobedError
 from vibrobed.frames import Frame, PixelGrid
 
 GRID = PixelGrid(0.0, 0.2, 0.0, 0.35, 1e-3)
@@ -45,6 +46,35 @@ def test_distributor_free_surface_and_tiny_regions_are_dropped():
     assert found.free_surface_height == pytest.approx(0.25, abs=1e-3)
     kept_all = detect_bubbles(frame, DetectionSettings(min_diameter_pixels=1, drop_touching_distributor=False))
     assert len(kept_all) == 3  # tiny one and the distributor region come back; the eruption stays dropped
+
+
+def test_a_gas_gap_one_row_up_and_a_flat_gas_layer_are_not_bubbles():
+    centres = np.array([
+        [0.15, 0.014],   # lowest pixel 4 rows up: a bubble leaving the distributor, kept
+        [0.06, 0.15],    # a proper bubble
+        [0.099, 0.20],   # two discs side by side: a coalescing pair 1.8 times as wide as high, kept
+        [0.111, 0.20],
+    ])
+    frame = bed_frame(GRID, centres, np.array([0.02, 0.02, 0.015, 0.015]), 0.0)
+    data = frame.data.copy()
+    data[1:3, 10:190] = 0.0     # the gap under a lifted bed, starting one row above the window bottom
+    data[60:66, 50:120] = 0.0   # a horizontal gas layer 70 x 6 pixels
+    frame = Frame(data, 0.0, GRID)
+    found = detect_bubbles(frame, DetectionSettings())
+    assert len(found) == 3 and found.layers == 1
+    assert sorted(np.round(found.y, 3)) == pytest.approx([0.014, 0.15, 0.20], abs=1e-3)
+    one_row = detect_bubbles(frame, DetectionSettings(distributor_band_pixels=1))
+    assert len(one_row) == 3 and one_row.layers == 2  # the gap is no longer the distributor's: a layer
+    as_bubbles = detect_bubbles(frame, DetectionSettings(distributor_band_pixels=1, layer_aspect=None))
+    assert len(as_bubbles) == 5 and as_bubbles.layers == 0
+    statistics = BubbleStatistics(DetectionSettings(), TrackingSettings(), GRID.pixel_size)
+    statistics.push(frame)
+    summary = statistics.summary()
+    assert summary["bubbles_per_frame"]["mean"] == 3 and summary["gas_layers_per_frame"]["mean"] == 1
+    with pytest.raises(VibrobedError, match="distributor band"):
+        DetectionSettings(distributor_band_pixels=0)
+    with pytest.raises(VibrobedError, match="aspect"):
+        DetectionSettings(layer_aspect=1.0)
 
 
 def test_threshold_sensitivity_on_a_bubble_with_a_dense_rim():

@@ -101,3 +101,21 @@ def test_lag_scan_draws_runs_with_undefined_lags(tmp_path):
                      "rf_mean": [-0.2, None, 0.25, 0.0]}}
     height, width, _ = _png_size(plots.lag_scan(runs, tmp_path / "lags.png"))
     assert height > 300 and width > 500
+
+
+def test_pattern_map_marks_the_lattice_peaks_and_says_when_there_are_none(tmp_path):
+    from vibrobed.pattern import PatternAutocorrelation
+
+    grid = PixelGrid(0, 0.2, 0, 0.14, 2e-3)
+    pattern = PatternAutocorrelation(spin_up=0.6)  # the rows fill the window first
+    for frame in lattice_frames(Lattice(rise_speed=0.2, bed_height=1.0), grid, 8, 5):
+        pattern.push(frame)
+    spacing = pattern.spacing().as_dict()
+    assert spacing["lambda_v"] is not None
+    import cv2
+    marked = cv2.imread(str(plots.pattern_map(pattern.mean(), grid.pixel_size, spacing, tmp_path / "lattice.png")))
+    bare = cv2.imread(str(plots.pattern_map(pattern.mean(), grid.pixel_size, {}, tmp_path / "none.png")))
+    assert marked.shape == bare.shape
+    # the markers are black rings over the red peaks: more dark pixels than the unmarked map
+    dark = lambda image: int(((image < 60).all(axis=2)).sum())
+    assert dark(marked) > dark(bare) + 100
