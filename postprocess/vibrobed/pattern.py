@@ -165,12 +165,13 @@ def lattice_spacing(mean: np.ndarray, pixel_size: float, frames: int = 0) -> Pat
     outside = np.where(central, -np.inf, part)
     # from the central peak's height on: a neighbouring row is at least a bubble higher, and below
     # that the profile is the flank of the same-row peak, whose noise would pass for a trough
-    row_profile = outside.max(axis=1)[half_y:]
+    # (the zero offset's 1 put first: a profile that rises from there has its trough at the start)
+    row_profile = outside.max(axis=1)
+    tail = np.where(np.isfinite(row_profile[half_y:]), row_profile[half_y:], -1.0)
     lambda_v = row_shift = row_peak = None
-    k = first_peak(np.where(np.isfinite(row_profile), row_profile, -1.0))
+    k = first_peak(np.concatenate([[1.0], tail]))
     if k is not None:
-        k += half_y
-        row_profile = outside.max(axis=1)
+        k += half_y - 1
         lambda_v, row_peak = float(k * pixel_size), float(row_profile[k])
         if lambda_h is not None:
             fraction = (int(np.argmax(outside[k])) * pixel_size / lambda_h) % 1.0
