@@ -268,7 +268,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     rows_, cols_ = window.rows, window.columns
     correlator = (PeriodicCorrelator(period, settings.lags_in_periods, settings.interpolate, settings.time_tolerance,
                                      first.time_mean[rows_[0]:rows_[1], cols_[0]:cols_[1]],
-                                     settings.variance_floor)
+                                     settings.variance_floor, lateral=True)
                   if settings.correlate else None)
     statistics = []
     if settings.bubbles:

@@ -257,7 +257,7 @@ def _print_summary(summary: dict) -> None:
             line += ")" if pattern["row_shift"] is None else (
                 f", shifted {pattern['row_shift']:.2f} lambda_H; triangular 0.5, aligned 0)")
         print(line)
-    for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r")):
+    for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r"), ("r_lateral", "lateral r")):
         for label, stat in correlation.get(key, {}).items():
             undefined = stat.get("undefined_after_spin_up", 0)
             if stat.get("mean") is None and undefined:

@@ -12,6 +12,12 @@ of the run (per pixel, over the analysed frames).  A static structure (a density
 gradient, a dense wall layer, the bed/freeboard contrast of a surface that does
 not move) is part of <G>_t and cancels, so it cannot inflate this r.
 
+Lateral r: the same r of the row deviation, the frame minus its own mean over each
+pixel row.  What repeats in horizontal bands (a voidage band, gas layers, a bed
+that pulses as a whole) is in the row means and cancels; what is left is where
+across the bed the bubbles sit, which is what a lattice is.  The floor is the
+frame's, as for the fluctuation r.
+
 Undefined pairs: a frame whose pixel standard deviation over the window is below
 ``variance_floor`` x |its mean| (default 1 %) carries no structure to
 correlate; every pair with it is NaN ("undefined", counted), not the r of
@@ -92,6 +98,7 @@ class _Buffered:
     unit: np.ndarray | None  # zero-mean unit-norm valid pixels (None: below the variance floor)
     fluctuation: np.ndarray | None  # the same of G - <G>_t (None: floor, or no time mean given)
     raw: np.ndarray | None  # kept only for interpolation
+    lateral: np.ndarray | None = None  # the same of the row deviation (None: floor, or not asked)
 
 
 def _mean(values: np.ndarray, ones: np.ndarray) -> float:
@@ -124,6 +131,7 @@ class PeriodicCorrelator:
     ``time_mean``: the time-mean field <G>_t on the frames' grid; with it the
     fluctuation r is computed too (:attr:`fluctuation_series`).
     ``variance_floor``: see the module text.
+    ``lateral``: compute the lateral r too (:attr:`lateral_series`).
     """
 
     def __init__(
@@ -134,6 +142,7 @@ class PeriodicCorrelator:
         time_tolerance: float | None = None,
         time_mean: np.ndarray | None = None,
         variance_floor: float = DEFAULT_VARIANCE_FLOOR,
+        lateral: bool = False,
     ) -> None:
         if not (period > 0 and np.isfinite(period)):
             raise VibrobedError(f"the vibration period must be positive, got {period}")
@@ -151,6 +160,7 @@ class PeriodicCorrelator:
         self.fluctuation_series = (
             [LagSeries(s.lag, s.label) for s in self.series] if self._time_mean is not None else []
         )
+        self.lateral_series = [LagSeries(s.lag, s.label) for s in self.series] if lateral else []
         self._max_lag = max(s.lag for s in self.series)
         self._buffer: deque[_Buffered] = deque()
         self._grid: PixelGrid | None = None
@@ -208,8 +218,14 @@ class PeriodicCorrelator:
                 self._time_mean_values = self._valid_values(self._time_mean).astype(np.float32)
             departure = values - self._time_mean_values
             fluctuation = _normalise(departure, _mean(departure, self._ones), scale, self.variance_floor)
+        lateral = None
+        if self.lateral_series:
+            with np.errstate(invalid="ignore"):
+                row_means = np.nanmean(np.where(np.isfinite(data), data, np.nan), axis=1, keepdims=True)
+            deviation = self._valid_values(np.asarray(data - row_means, dtype=np.float32))
+            lateral = _normalise(deviation, _mean(deviation, self._ones), scale, self.variance_floor)
         return _Buffered(time, _normalise(values, mean, scale, self.variance_floor), fluctuation,
-                         data if keep_raw else None)
+                         data if keep_raw else None, lateral)
 
     def _partner(self, target: float, tolerance: float, now: float, lag: float) -> tuple[_Buffered | None, bool]:
         if self._first_time is None or target < self._first_time - tolerance:
@@ -253,11 +269,11 @@ class PeriodicCorrelator:
                 lag_series.times.append(partner.time)
                 lag_series.values.append(self._r(partner.unit, entry.unit))
                 lag_series.interpolated += int(interpolated)
-                if self.fluctuation_series:
-                    fluctuation = self.fluctuation_series[index]
-                    fluctuation.times.append(partner.time)
-                    fluctuation.values.append(self._r(partner.fluctuation, entry.fluctuation))
-                    fluctuation.interpolated += int(interpolated)
+                for derived, kind in ((self.fluctuation_series, "fluctuation"), (self.lateral_series, "lateral")):
+                    if derived:
+                        derived[index].times.append(partner.time)
+                        derived[index].values.append(self._r(getattr(partner, kind), getattr(entry, kind)))
+                        derived[index].interpolated += int(interpolated)
         if self._first_time is None:
             self._first_time = frame.time
         self._buffer.append(entry)
@@ -282,13 +298,17 @@ class PeriodicCorrelator:
             "r": {s.label: s.summary(spin_up) for s in self.series},
             **({"r_fluctuation": {s.label: s.summary(spin_up) for s in self.fluctuation_series}}
                if self.fluctuation_series else {}),
+            **({"r_lateral": {s.label: s.summary(spin_up) for s in self.lateral_series}}
+               if self.lateral_series else {}),
         }
 
     def rows(self) -> list[dict[str, float]]:
-        """Time series as rows {t, r_2T, r_1T, ..., rf_2T, rf_1T, ...} keyed by the earlier
-        frame's time (rf_: the fluctuation r, when a time mean was given)."""
+        """Time series as rows {t, r_2T, r_1T, ..., rf_2T, rf_1T, ..., rl_2T, ...} keyed by the
+        earlier frame's time (rf_: the fluctuation r, when a time mean was given; rl_: the lateral r,
+        when asked)."""
         table: dict[float, dict[str, float]] = {}
-        columns = [(f"r_{s.label}", s) for s in self.series] + [(f"rf_{s.label}", s) for s in self.fluctuation_series]
+        columns = ([(f"r_{s.label}", s) for s in self.series] + [(f"rf_{s.label}", s) for s in self.fluctuation_series]
+                   + [(f"rl_{s.label}", s) for s in self.lateral_series])
         for label, s in columns:
             for t, r in zip(s.times, s.values):
                 table.setdefault(round(t, 12), {"t": t})[label] = r

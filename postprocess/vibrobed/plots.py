@@ -28,6 +28,7 @@ from .frames import GREY_LEVEL, Frame, Window
 FRICTIONAL_COLUMNS = ("alpha", "Pc", "Pf", "PfPrime", "nuf", "muf")
 LEGEND_INSIDE_MAX = 9  # legend entries drawn inside the axes of r(t); more go beside them
 LEGEND_ROWS = 16  # entries per legend column beside the axes
+LATERAL_MAX_LAGS = 4  # r(t) figures draw the lateral r up to this many lags
 
 
 def _figure(width: float, height: float):
@@ -93,8 +94,9 @@ def snapshot_strip(snapshots: Sequence[tuple[Frame, Detections]], path: Path, ti
 
 
 def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: float = 0.0, title: str = "") -> Path:
-    """r(t) for every lag column (r_2T, r_1T, ...) and the fluctuation r (rf_2T, ...,
-    dashed in the same colour), spin-up shaded; undefined pairs leave gaps."""
+    """r(t) for every lag column (r_2T, r_1T, ...), the fluctuation r (rf_2T, ..., dashed in
+    the same colour) and, for up to LATERAL_MAX_LAGS lags, the lateral r (rl_2T, ..., dotted),
+    spin-up shaded; undefined pairs leave gaps."""
     if not rows:
         raise VibrobedError("no correlation pairs to plot (is the run shorter than the lag?)")
     figure = _figure(6.0, 3.2)
@@ -107,6 +109,10 @@ def correlation_series(rows: Sequence[dict[str, float]], path: Path, spin_up: fl
     for label in [key for key in rows[0] if key.startswith("rf_")]:
         ax.plot(t, [row[label] for row in rows], lw=1, ls="--", color=colours.get(label[3:], "k"),
                 label=f"fluctuation r({label[3:]})")
+    lateral = [key for key in rows[0] if key.startswith("rl_")]
+    for label in lateral if len(lateral) <= LATERAL_MAX_LAGS else []:  # a many-lag scan: in the CSV only
+        ax.plot(t, [row[label] for row in rows], lw=1, ls=":", color=colours.get(label[3:], "k"),
+                label=f"lateral r({label[3:]})")
     if spin_up > t.min():
         ax.axvspan(t.min(), spin_up, color="0.9", label="spin-up")
     ax.set_xlabel("t [s] (earlier frame)")

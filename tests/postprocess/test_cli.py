@@ -53,7 +53,7 @@ def test_analyse_case_finds_frames_and_frequency(lattice_case, tmp_path, capsys)
                  "bubble_sizes.png", "bubble_sizes.csv"):
         assert (output / name).stat().st_size > 0, name
     rows = (output / "correlation.csv").read_text().splitlines()
-    assert rows[0] == "t,r_2T,r_1T,rf_2T,rf_1T" and len(rows) == 1 + 71  # pairs at lag T: 81 frames - 10
+    assert rows[0] == "t,r_2T,r_1T,rf_2T,rf_1T,rl_2T,rl_1T" and len(rows) == 1 + 71  # pairs at lag T: 81 frames - 10
     # A second run may not overwrite the first one's results ...
     code = main(["analyse", str(lattice_case), "--output", str(output), "--quiet"])
     assert code == 1 and "already holds results" in capsys.readouterr().err

@@ -144,3 +144,31 @@ def test_fluctuation_r_is_not_inflated_by_a_static_structure():
     assert repeating.summary()["r_fluctuation"]["2T"]["min"] > 0.999
     with pytest.raises(VibrobedError, match="time-mean field"):
         PeriodicCorrelator(0.2, time_mean=np.zeros((3, 3))).push(frames[0])
+
+
+def test_lateral_r_ignores_bands_that_repeat_and_keeps_the_lattice():
+    # A bed that pulses as a whole: a horizontal voidage band climbs the bed and returns every
+    # 2T, with independent random bubbles in it; r(2T) reads the band, the lateral r only the
+    # bubbles.  A corner outside the mesh (NaN) is left out of every row mean.
+    grid = PixelGrid(0.0, 0.2, 0.0, 0.1, 1e-3)
+    x, y = grid.pixel_centres()
+    rng = np.random.default_rng(8)
+    banded = PeriodicCorrelator(0.2, (2.0, 1.0), lateral=True)
+    for k in range(60):
+        t = 0.02 * k
+        height = 0.02 + 0.06 * (0.5 - 0.5 * np.cos(np.pi * t / 0.2))  # period 0.4 s = 2T
+        background = 0.6 - 0.25 * np.exp(-((y - height) / 0.008) ** 2)
+        frame = bed_frame(grid, rng.uniform((0, 0), (0.2, 0.1), (3, 2)), 0.008, t, bed_height=1.0,
+                          background=background)
+        frame.data[:10, :10] = np.nan
+        banded.push(frame)
+    summary = banded.summary()
+    assert summary["r"]["2T"]["mean"] > 0.5
+    assert abs(summary["r_lateral"]["2T"]["mean"]) < 0.05 and abs(summary["r_lateral"]["1T"]["mean"]) < 0.05
+    assert list(banded.rows()[0]) == ["t", "r_2T", "r_1T", "rl_2T", "rl_1T"]
+    lattice = Lattice()
+    rows = PeriodicCorrelator(lattice.period, (2.0, 1.0), lateral=True)
+    for frame in lattice_frames(lattice, GRID, frames_per_period=10, periods=8):
+        rows.push(frame)
+    lateral = rows.summary(1.0)["r_lateral"]
+    assert lateral["2T"]["mean"] == pytest.approx(1.0, abs=1e-4) and lateral["1T"]["mean"] < -0.2
