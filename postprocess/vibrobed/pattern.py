@@ -146,8 +146,10 @@ def lattice_spacing(mean: np.ndarray, pixel_size: float, frames: int = 0) -> Pat
     the row shift is that peak's dx over lambda_H."""
     ny, width = mean.shape
     centre = (width - 1) // 2  # column of dx = 0
-    reach_x = max(2, int(REACH[0] * (centre + 1)))
-    reach_y = max(3, int(REACH[1] * ny))
+    reach_x = min(centre, max(2, int(REACH[0] * (centre + 1))))
+    reach_y = min(ny, max(3, int(REACH[1] * ny)))
+    if reach_x < 2 or reach_y < 3:  # a window a few pixels across cannot show a neighbour
+        return PatternSpacing(frames, None, None, None, None, None)
     part = mean[:reach_y, centre:centre + reach_x + 1]
     # the map is point-symmetric and, for a bed symmetric about its axis, mirror-symmetric:
     # the side dx >= 0 holds it all; dx < 0 is averaged in to halve the noise

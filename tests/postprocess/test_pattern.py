@@ -89,3 +89,14 @@ def test_first_peak_needs_a_trough_and_a_peak_above_the_floor():
     assert first_peak(np.array([1.0, 0.5, 0.0, 0.2, 0.1, 0.5, 0.2])) == 5  # 0.2 does not
     assert first_peak(np.array([1.0, 0.5, 0.0, 0.05, 0.0, 0.08, 0.0])) is None  # below the floor
     assert first_peak(np.array([1.0, 0.8, 0.6, 0.4])) is None  # no trough
+
+
+@pytest.mark.parametrize("shape", [(40, 1), (2, 40), (3, 3)])
+def test_a_window_a_few_pixels_across_has_no_neighbour(shape):
+    rng = np.random.default_rng(1)
+    pattern = PatternAutocorrelation()
+    for k in range(5):
+        pattern.push(Frame(rng.random(shape).astype(np.float32), 0.1 * k,
+                           PixelGrid(0.0, shape[1] * 1e-3, 0.0, shape[0] * 1e-3, 1e-3)))
+    spacing = pattern.spacing()
+    assert spacing.lambda_h is None and spacing.lambda_v is None
