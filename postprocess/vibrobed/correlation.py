@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import FrameTimeError, VibrobedError
-from .frames import Frame, PixelGrid, check_same_grid
+from .frames import Frame, PixelGrid, check_same_grid, row_deviation
 
 #: A lag target counts as "on a frame" within this fraction of the frame interval.
 DEFAULT_RELATIVE_TIME_TOLERANCE = 0.05
@@ -220,9 +220,7 @@ class PeriodicCorrelator:
             fluctuation = _normalise(departure, _mean(departure, self._ones), scale, self.variance_floor)
         lateral = None
         if self.lateral_series:
-            with np.errstate(invalid="ignore"):
-                row_means = np.nanmean(np.where(np.isfinite(data), data, np.nan), axis=1, keepdims=True)
-            deviation = self._valid_values(np.asarray(data - row_means, dtype=np.float32))
+            deviation = self._valid_values(row_deviation(data)[0].astype(np.float32))
             lateral = _normalise(deviation, _mean(deviation, self._ones), scale, self.variance_floor)
         return _Buffered(time, _normalise(values, mean, scale, self.variance_floor), fluctuation,
                          data if keep_raw else None, lateral)

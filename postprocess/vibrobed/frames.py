@@ -257,6 +257,16 @@ def surface_mode_amplitudes(frame: Frame, gas_is_bright: bool = True,
     return np.array([2.0 * np.sum(weights * deviation * np.cos(n * np.pi * centres)) / width for n in modes])
 
 
+def row_deviation(data: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The field less its mean over each pixel row (float64; NaN pixels, outside the mesh,
+    become 0 and are left out of the means), and the mask of the pixels with data."""
+    values = np.asarray(data, dtype=np.float64)
+    valid = np.isfinite(values)
+    counts = valid.sum(axis=1, keepdims=True)
+    means = np.where(valid, values, 0.0).sum(axis=1, keepdims=True) / np.maximum(counts, 1)
+    return np.where(valid, values - means, 0.0), valid
+
+
 #: the part of the bed window (fractions of its height) whose lateral profile shows the rows:
 #: the upper half, where the bubbles of a row have formed (lower down the gas enters as layers)
 ROW_BAND = (0.5, 1.0)

@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .frames import Frame
+from .frames import Frame, row_deviation
 
 #: a side peak weaker than this (autocorrelation coefficient) is not a lattice
 PEAK_FLOOR = 0.1
@@ -49,15 +49,6 @@ class PatternSpacing:
 
     def as_dict(self) -> dict:
         return asdict(self)
-
-
-def row_deviation(data: np.ndarray) -> np.ndarray:
-    """The field less its mean over each pixel row (NaN pixels, outside the mesh, become 0)."""
-    values = np.asarray(data, dtype=np.float64)
-    valid = np.isfinite(values)
-    counts = valid.sum(axis=1, keepdims=True)
-    means = np.where(valid, values, 0.0).sum(axis=1, keepdims=True) / np.maximum(counts, 1)
-    return np.where(valid, values - means, 0.0), valid
 
 
 def autocorrelation(data: np.ndarray) -> np.ndarray | None:

@@ -117,3 +117,16 @@ def test_lateral_profile_averages_the_upper_half_of_each_column():
     assert row_band(grid, (0.0, 0.25)) == (0, 3)
     with pytest.raises(VibrobedError, match="row band"):
         row_band(grid, (0.6, 0.4))
+
+
+def test_row_deviation_leaves_pixels_without_data_out_and_warns_of_nothing():
+    import warnings
+
+    from vibrobed.frames import row_deviation
+
+    data = np.array([[1.0, 2.0, 3.0], [np.nan, 4.0, 6.0], [np.nan, np.nan, np.nan]], dtype=np.float32)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        deviation, valid = row_deviation(data)
+    assert deviation.tolist() == [[-1.0, 0.0, 1.0], [0.0, -1.0, 1.0], [0.0, 0.0, 0.0]]
+    assert valid.tolist() == [[True, True, True], [False, True, True], [False, False, False]]
