@@ -108,6 +108,15 @@ class PatternAutocorrelation:
         return lattice_spacing(mean, self.pixel_size, self.frames)
 
 
+def search_reach(shape: tuple[int, int]) -> tuple[int, int]:
+    """The offsets searched for neighbours in a map of ``autocorrelation``'s shape: up to
+    reach_x columns either side of dx = 0 and reach_y - 1 rows up.  Beyond them the pixel pairs
+    are few and the map is noise (a few pairs of wall pixels can correlate at 0.5)."""
+    ny, width = shape
+    centre = (width - 1) // 2
+    return min(centre, max(2, int(REACH[0] * (centre + 1)))), min(ny, max(3, int(REACH[1] * ny)))
+
+
 def first_peak(values: np.ndarray) -> int | None:
     """Index of the first local maximum of ``values`` (a profile against offset) after its
     first trough that reaches PEAK_FLOOR and ROW_PEAK_FRACTION of the highest value
@@ -137,8 +146,7 @@ def lattice_spacing(mean: np.ndarray, pixel_size: float, frames: int = 0) -> Pat
     the row shift is that peak's dx over lambda_H."""
     ny, width = mean.shape
     centre = (width - 1) // 2  # column of dx = 0
-    reach_x = min(centre, max(2, int(REACH[0] * (centre + 1))))
-    reach_y = min(ny, max(3, int(REACH[1] * ny)))
+    reach_x, reach_y = search_reach(mean.shape)
     if reach_x < 2 or reach_y < 3:  # a window a few pixels across cannot show a neighbour
         return PatternSpacing(frames, None, None, None, None, None)
     part = mean[:reach_y, centre:centre + reach_x + 1]

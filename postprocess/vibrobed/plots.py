@@ -24,6 +24,7 @@ import numpy as np
 from .bubbles import Detections
 from .errors import VibrobedError
 from .frames import GREY_LEVEL, Frame, Window
+from .pattern import search_reach
 
 FRICTIONAL_COLUMNS = ("alpha", "Pc", "Pf", "PfPrime", "nuf", "muf")
 LEGEND_INSIDE_MAX = 9  # legend entries drawn inside the axes of r(t); more go beside them
@@ -281,11 +282,13 @@ def pattern_map(mean: np.ndarray, pixel_size: float, spacing: dict, path: Path, 
     """The mean autocorrelation map of the frames (vibrobed.pattern) over lateral offset dx and
     height offset dy, both signs (the map is point-symmetric), with the same-row and nearest-row
     peaks marked: a triangular lattice shows its neighbours at (+-lambda_H, 0) and
-    (+-lambda_H / 2, +-lambda_V), chaos only the central peak."""
-    ny, width = mean.shape
-    centre = (width - 1) // 2
-    full = np.concatenate([mean[:0:-1, ::-1], mean], axis=0)  # dy from -(ny-1) to ny-1
-    half_x, half_y = 1000 * centre * pixel_size, 1000 * (ny - 1) * pixel_size
+    (+-lambda_H / 2, +-lambda_V), chaos only the central peak.  Drawn over the offsets the
+    measure searches (pattern.search_reach): the noise of the far offsets would pass for peaks."""
+    centre = (mean.shape[1] - 1) // 2
+    reach_x, reach_y = search_reach(mean.shape)
+    mean = mean[:reach_y, centre - reach_x:centre + reach_x + 1]
+    full = np.concatenate([mean[:0:-1, ::-1], mean], axis=0)  # dy from -(reach_y-1) to reach_y-1
+    half_x, half_y = 1000 * reach_x * pixel_size, 1000 * (reach_y - 1) * pixel_size
     figure = _figure(5.6, 4.0)
     ax = figure.subplots()
     image = ax.imshow(full, origin="lower", cmap="RdBu_r", vmin=-1.0, vmax=1.0, interpolation="nearest",

@@ -119,3 +119,30 @@ def test_pattern_map_marks_the_lattice_peaks_and_says_when_there_are_none(tmp_pa
     # the markers are black rings over the red peaks: more dark pixels than the unmarked map
     dark = lambda image: int(((image < 60).all(axis=2)).sum())
     assert dark(marked) > dark(bare) + 100
+
+
+def test_pattern_map_leaves_out_the_offsets_beyond_the_searched_reach(tmp_path):
+    """A few wall pixel pairs correlate strongly at the largest offsets; the figure must not draw
+    them, or a chaotic bed's map shows 'peaks' the measure never counted."""
+    import cv2
+    from vibrobed.pattern import search_reach
+
+    ny, nx = 50, 100
+    quiet = np.zeros((ny, 2 * nx - 1))
+    quiet[0, nx - 1] = 1.0
+    noisy = quiet.copy()
+    reach_x, reach_y = search_reach(noisy.shape)
+    noisy[:, : nx - 1 - reach_x] = 1.0  # far left, outside the reach
+    noisy[reach_y:, :] = 1.0  # far up, outside the reach
+    def red(image):  # BGR: red clearly above green and blue (the dark red of +1 is (31, 0, 103))
+        b, g, r = (image[:, :, k].astype(int) for k in range(3))
+        return int(((r > g + 60) & (r > b + 60)).sum())
+
+    drawn = [cv2.imread(str(plots.pattern_map(m, 2e-3, {}, tmp_path / f"{n}.png")))
+             for n, m in (("quiet", quiet), ("noisy", noisy))]
+    assert red(drawn[1]) == red(drawn[0])
+    # and the check sees red where it is drawn: a strong peak inside the reach shows
+    inside = quiet.copy()
+    inside[reach_y // 2, nx - 1 + reach_x // 2] = 1.0
+    inside[max(reach_y // 2 - 1, 0):reach_y // 2 + 2, nx - 1 + reach_x // 2 - 1:nx + reach_x // 2 + 1] = 1.0
+    assert red(cv2.imread(str(plots.pattern_map(inside, 2e-3, {}, tmp_path / "inside.png")))) > red(drawn[0]) + 20
