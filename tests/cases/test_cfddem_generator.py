@@ -19,6 +19,7 @@ REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "cases" / "examples" / "vibratedBed.toml"
 DEM_EXAMPLE = REPO / "cases" / "examples" / "vibratedBedCfdDem.toml"
 TUTORIAL = REPO / "tutorials" / "vibratedCfdDemFoam" / "vibratedBed2D"
+LATTICE_TUTORIAL = REPO / "tutorials" / "vibratedCfdDemFoam" / "latticeBed"
 DEM = ["case.solver='cfd-dem'", "vibration.start=0.1"]
 SMALL = ["bed.width=0.04", "bed.height=0.08", "bed.h0=0.0168", "bed.thickness=0.004"]
 
@@ -214,16 +215,22 @@ def test_dem_case_regenerates_from_its_params(tmp_path):
     assert (case / "0.orig" / "alpha.particles").exists()
 
 
-def test_cfddem_tutorial_regenerates_without_difference():
-    params = load(TUTORIAL / "params.toml")
-    files = case_files(params)
+def assert_regenerates_without_difference(tutorial: Path) -> dict[str, str]:
+    """The committed tutorial is exactly what its params.toml generates; returns the files."""
+    files = case_files(load(tutorial / "params.toml"))
     for rel, text in files.items():
-        assert (TUTORIAL / rel).exists(), f"{rel} missing"
-        assert (TUTORIAL / rel).read_text() == text, f"{rel} differs from the template"
+        assert (tutorial / rel).exists(), f"{rel} missing"
+        assert (tutorial / rel).read_text() == text, f"{rel} differs from the template"
     for sub in ("0", "constant", "system"):
-        for path in (TUTORIAL / sub).rglob("*"):
+        for path in (tutorial / sub).rglob("*"):
             if path.is_file():
-                assert path.relative_to(TUTORIAL).as_posix() in files, f"stray file {path}"
+                assert path.relative_to(tutorial).as_posix() in files, f"stray file {path}"
+    return files
+
+
+def test_cfddem_tutorial_regenerates_without_difference():
+    assert_regenerates_without_difference(TUTORIAL)
+    params = load(TUTORIAL / "params.toml")
     # the scene of the hand-made tutorial it replaces: 3444 parcels of 0.952 mm, 1e-5 s DEM
     # steps, 50 per CFD step, 5 Hz, 8 mm from 0.1 s, frames every T/8; U = 1.39 x the Umf
     # measured for these parcels in vibratedCfdDemFoam (vibrobed-case umf), not a correlation
@@ -234,6 +241,24 @@ def test_cfddem_tutorial_regenerates_without_difference():
     assert r["Gamma"] == pytest.approx(0.805, abs=1e-3) and r["cells"] == [10, 20, 1]
     assert r["Umf"] == pytest.approx(0.1117) and r["Umf_source"] == "measured value"
     assert r["U_Umf"] == 1.39
+
+
+def test_lattice_tutorial_is_the_papers_bed():
+    files = assert_regenerates_without_difference(LATTICE_TUTORIAL)
+    r = load(LATTICE_TUTORIAL / "params.toml").resolved
+    d = r["dem"]
+    # the paper's bed width and depth with the small tutorial's parcels and walls
+    assert r["cells"] == [50, 62, 1] and d["n_parcels"] == 102500
+    assert d["d_parcel"] == pytest.approx(0.952e-3) and d["dt"] == pytest.approx(1e-5, rel=1e-12)
+    assert r["Umf"] == pytest.approx(0.1117) and r["U_Umf"] == 1.39
+    assert r["Gamma"] == pytest.approx(0.805, abs=1e-3) and r["period"] == pytest.approx(0.2)
+    # the walls' friction (type 2) that keeps the bed from sloshing at f/2
+    friction = liggghts(files["in.liggghts"], "fix m4 all property/global coefficientFriction")
+    assert friction[1:] == ["2", "0.5", "0.5", "0.5", "0.5"]
+    # the analysis correlates only after the lattice has locked in, with 0.7 voids
+    allrun = files["Allrun"]
+    assert "-v s=6.5" in allrun and "--threshold 0.7" in allrun
+    assert "VIBROBED_END_PERIODS:-12" in allrun
 
 
 def test_the_four_fig4b_cases_as_cfd_dem():
