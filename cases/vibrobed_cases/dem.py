@@ -89,6 +89,11 @@ def check(v: dict[str, dict[str, Any]], problems: list[str], cell: float | None)
         problems.append(f"bed.h0: the inserted lattice of {lat['counts'][1]} layers "
                         f"({lat['height'] * 1e3:g} mm) does not fit below bed.height "
                         f"({bed['height'] * 1e3:g} mm)")
+    perturbation = v.get("perturbation")
+    if perturbation is not None and perturbation["alpha_amplitude"] > 0:
+        problems.append("perturbation.alpha_amplitude: a CFD-DEM bed has no initial solids "
+                        "fraction to perturb (its parcels settle from a lattice); break the "
+                        "symmetry with perturbation.inlet_amplitude")
     vibrated = vib.get("table") is not None or vib["amplitude"] > 0
     if vibrated and vib.get("table") is None and vib["start"] < dem["settling_time"]:
         problems.append(f"vibration.start: the vibration starts at {vib['start']:g} s, before the "

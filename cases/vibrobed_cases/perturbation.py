@@ -5,7 +5,8 @@ lateral symmetry but round-off; a real bed never is uniform.  With a
 ``[perturbation]`` section the generator writes the initial solids fraction
 cell by cell (alpha_init + uniform noise in the rows setFields would fill) and
 the inlet velocity face by face (U times 1 + uniform noise, mean kept), from a
-seed, so the same parameter file gives the same case.
+seed, so the same parameter file gives the same case.  A CFD-DEM case takes the
+inlet noise only: its parcels settle from a lattice, with no initial field.
 
 Cell and face order are those of blockMesh for the single block of the
 template: x fastest, then y, then z (bottom faces: x fastest, then z).
@@ -48,9 +49,12 @@ def inlet_weights(values: dict[str, dict[str, Any]], resolved: dict[str, Any]) -
 def context(values: dict[str, dict[str, Any]], resolved: dict[str, Any]) -> dict[str, Any]:
     """Template variables: the lists the templates write, None where the field stays uniform."""
     section = values.get("perturbation")
-    if section is None or values["case"]["solver"] != "tfm":
+    if section is None:
         return {"alpha_cells": None, "inlet_weights": None}
+    # a CFD-DEM bed has no initial solids-fraction field: its parcels settle from a lattice
+    two_fluid = values["case"]["solver"] == "tfm"
     return {
-        "alpha_cells": initial_alpha(values, resolved) if section["alpha_amplitude"] > 0 else None,
+        "alpha_cells": (initial_alpha(values, resolved)
+                        if two_fluid and section["alpha_amplitude"] > 0 else None),
         "inlet_weights": inlet_weights(values, resolved) if section["inlet_amplitude"] > 0 else None,
     }

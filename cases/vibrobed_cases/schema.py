@@ -245,7 +245,8 @@ SCHEMA: dict[str, Section] = {
     "perturbation": Section(optional=True, absent="left out, a uniform initial bed and inlet",
                             doc="seeded symmetry breaking: a real bed is never uniform", keys={
         "alpha_amplitude": Key(NUM, 0.0, "initial solids fraction of each bed cell: alpha_init + "
-                               "uniform noise of this amplitude", "-", min=0, max=0.1),
+                               "uniform noise of this amplitude (two-fluid only)", "-", min=0,
+                               max=0.1),
         "inlet_amplitude": Key(NUM, 0.0, "inlet gas velocity of each face: U (1 + uniform noise "
                                "of this relative amplitude), mean kept", "-", min=0, max=0.5),
         "seed": Key((int,), 1, "random seed (the same seed gives the same case)", "-", min=0),

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from vibrobed_cases import generator, params, perturbation
+
+DEM_EXAMPLE = Path(__file__).resolve().parents[2] / "cases" / "examples" / "vibratedBedCfdDem.toml"
 
 BASE = {
     "case": {"title": "perturbation test"},
@@ -96,6 +99,22 @@ def test_out_of_range_values_are_refused_naming_the_key(section, key, value):
         _case(**{section: {key: value}})
 
 
-def test_perturbation_module_is_off_for_cfd_dem():
-    values = {"case": {"solver": "cfd-dem"}, "perturbation": {"alpha_amplitude": 0.02}}
-    assert perturbation.context(values, {}) == {"alpha_cells": None, "inlet_weights": None}
+def test_cfd_dem_inlet_takes_the_seeded_noise_with_its_mean():
+    case = params.load(DEM_EXAMPLE, ["perturbation.inlet_amplitude=0.2", "perturbation.seed=4"])
+    files = generator.case_files(case)
+    inlet = _list(files["0/U"], "vector")
+    nx, _, nz = case.resolved["cells"]
+    assert inlet.shape == (nx * nz, 3) and np.all(inlet[:, [0, 2]] == 0)
+    assert inlet[:, 1].mean() == pytest.approx(case.resolved["U"], rel=1e-5)
+    ratio = inlet[:, 1] / case.resolved["U"]
+    assert ratio.min() > 0.7 and ratio.max() < 1.3 and ratio.std() > 0.05
+    # the same faces and weights as a two-fluid case of the same mesh and seed
+    weights = perturbation.inlet_weights(case.values, case.resolved)
+    assert np.allclose(ratio, weights, rtol=1e-5)
+    uniform = generator.case_files(params.load(DEM_EXAMPLE))
+    assert "nonuniform" not in uniform["0/U"]
+
+
+def test_cfd_dem_refuses_an_initial_bed_perturbation_naming_the_key():
+    with pytest.raises(params.ParamError, match="perturbation.alpha_amplitude"):
+        params.load(DEM_EXAMPLE, ["perturbation.alpha_amplitude=0.02"])
