@@ -228,6 +228,12 @@ def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> Non
         if mean - osc["amplitude"] < 0:
             problems.append(f"inlet_oscillation.amplitude: {osc['amplitude']:g} exceeds the mean "
                             f"{mean:g}: the inlet would suck gas in")
+        perturbation = v.get("perturbation")
+        if perturbation is not None and perturbation["inlet_amplitude"] > 0:
+            # the oscillating inlet is one uniform sine (uniformFixedValue): no face-by-face list
+            problems.append("perturbation.inlet_amplitude: the inlet is the uniform sine of "
+                            "[inlet_oscillation], which takes no face-by-face noise; leave one "
+                            "of the two out")
     try:
         cell_m: float | None = cell_size(v["mesh"]["cell_size"], p["d_p"])
     except ValueError:

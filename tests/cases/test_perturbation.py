@@ -118,3 +118,18 @@ def test_cfd_dem_inlet_takes_the_seeded_noise_with_its_mean():
 def test_cfd_dem_refuses_an_initial_bed_perturbation_naming_the_key():
     with pytest.raises(params.ParamError, match="perturbation.alpha_amplitude"):
         params.load(DEM_EXAMPLE, ["perturbation.alpha_amplitude=0.02"])
+
+
+@pytest.mark.parametrize("example", [None, DEM_EXAMPLE])
+def test_an_oscillating_inlet_refuses_the_inlet_noise_naming_the_key(example):
+    sections = {"inlet_oscillation": {"mean": 1.92, "amplitude": 1.25},
+                "perturbation": {"inlet_amplitude": 0.1}}
+    with pytest.raises(params.ParamError, match="perturbation.inlet_amplitude"):
+        if example is None:
+            _case(**sections)
+        else:
+            params.load(example, ["inlet_oscillation.mean=1.92", "inlet_oscillation.amplitude=1.25",
+                                  "perturbation.inlet_amplitude=0.1"])
+    # either alone is a valid case
+    _case(inlet_oscillation=sections["inlet_oscillation"])
+    _case(perturbation=sections["perturbation"])
