@@ -229,8 +229,10 @@ def _check_consistency(v: dict[str, dict[str, Any]], problems: list[str]) -> Non
             problems.append(f"inlet_oscillation.amplitude: {osc['amplitude']:g} exceeds the mean "
                             f"{mean:g}: the inlet would suck gas in")
         perturbation = v.get("perturbation")
-        if perturbation is not None and perturbation["inlet_amplitude"] > 0:
-            # the oscillating inlet is one uniform sine (uniformFixedValue): no face-by-face list
+        if (perturbation is not None and perturbation["inlet_amplitude"] > 0
+                and osc["amplitude"] > 0):
+            # the oscillating inlet is one uniform sine (uniformFixedValue): no face-by-face list;
+            # an amplitude of 0 is a steady inlet at the mean, which takes the noise
             problems.append("perturbation.inlet_amplitude: the inlet is the uniform sine of "
                             "[inlet_oscillation], which takes no face-by-face noise; leave one "
                             "of the two out")

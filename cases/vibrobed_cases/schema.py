@@ -248,8 +248,8 @@ SCHEMA: dict[str, Section] = {
                                "uniform noise of this amplitude (two-fluid only)", "-", min=0,
                                max=0.1),
         "inlet_amplitude": Key(NUM, 0.0, "inlet gas velocity of each face: U (1 + uniform noise "
-                               "of this relative amplitude), mean kept (not with [inlet_oscillation])", "-",
-                               min=0, max=0.5),
+                               "of this relative amplitude), mean kept (not with an oscillating inlet)",
+                               "-", min=0, max=0.5),
         "seed": Key((int,), 1, "random seed (the same seed gives the same case)", "-", min=0),
     }),
     "slurm": Section(optional=True, absent="left out, a SLURM job takes these defaults; the "

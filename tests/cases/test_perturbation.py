@@ -130,6 +130,11 @@ def test_an_oscillating_inlet_refuses_the_inlet_noise_naming_the_key(example):
         else:
             params.load(example, ["inlet_oscillation.mean=1.92", "inlet_oscillation.amplitude=1.25",
                                   "perturbation.inlet_amplitude=0.1"])
-    # either alone is a valid case
+    # either alone is a valid case, and so is a steady inlet at the mean (amplitude 0) with noise
     _case(inlet_oscillation=sections["inlet_oscillation"])
     _case(perturbation=sections["perturbation"])
+    steady = _case(inlet_oscillation={"mean": 1.92, "amplitude": 0.0},
+                   perturbation=sections["perturbation"])
+    inlet = _list(generator.case_files(steady)["0.orig/U.air"], "vector")
+    assert inlet[:, 1].mean() == pytest.approx(steady.resolved["U"], rel=1e-5)
+    assert steady.resolved["U"] == pytest.approx(1.92 * steady.resolved["Umf"])
