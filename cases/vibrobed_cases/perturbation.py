@@ -51,10 +51,8 @@ def context(values: dict[str, dict[str, Any]], resolved: dict[str, Any]) -> dict
     section = values.get("perturbation")
     if section is None:
         return {"alpha_cells": None, "inlet_weights": None}
-    # a CFD-DEM bed has no initial solids-fraction field: its parcels settle from a lattice
-    two_fluid = values["case"]["solver"] == "tfm"
+    # a CFD-DEM case never gets here with alpha_amplitude > 0: the parameter check refuses it
     return {
-        "alpha_cells": (initial_alpha(values, resolved)
-                        if two_fluid and section["alpha_amplitude"] > 0 else None),
+        "alpha_cells": initial_alpha(values, resolved) if section["alpha_amplitude"] > 0 else None,
         "inlet_weights": inlet_weights(values, resolved) if section["inlet_amplitude"] > 0 else None,
     }
