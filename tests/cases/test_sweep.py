@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import signal
 import sys
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -183,3 +185,22 @@ def test_ctrl_c_exits_130_and_keeps_finished_cases(tmp_path, sweep_file, capsys,
     assert runs(tmp_path) == ["frequency-4_U_Umf-1.2"]
     assert (tmp_path / "cases" / "frequency-4_U_Umf-1.2" / MARKER).exists()
     assert not (tmp_path / "cases" / hit / MARKER).exists()
+
+
+
+SHIPPED_SWEEPS = sorted(p for p in EXAMPLE.parent.glob("*.toml")
+                        if "vary" in tomllib.loads(p.read_text()))
+
+
+@pytest.mark.parametrize("path", SHIPPED_SWEEPS, ids=lambda p: p.stem)
+def test_every_shipped_sweep_builds_the_cases_it_promises(path):
+    """Each example sweep loads against its base; every case holds its fixed and varied values."""
+    raw = tomllib.loads(path.read_text())
+    lengths = [len(v) for v in raw["vary"].values()]
+    sweep = load_sweep(path)
+    assert len(sweep.cases) == (lengths[0] if raw.get("combine") == "zip" else math.prod(lengths))
+    assert len({c.name for c in sweep.cases}) == len(sweep.cases)
+    for case in sweep.cases:
+        for key, value in (raw.get("set", {}) | case.point).items():
+            section, name = key.split(".")
+            assert case.params.values[section][name] == pytest.approx(value), (case.name, key)
