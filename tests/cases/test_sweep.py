@@ -187,7 +187,6 @@ def test_ctrl_c_exits_130_and_keeps_finished_cases(tmp_path, sweep_file, capsys,
     assert not (tmp_path / "cases" / hit / MARKER).exists()
 
 
-
 SHIPPED_SWEEPS = sorted(p for p in EXAMPLE.parent.glob("*.toml")
                         if "vary" in tomllib.loads(p.read_text()))
 
