@@ -12,13 +12,13 @@ import json
 import math
 import signal
 import sys
-import tomllib
 from pathlib import Path
 
 import pytest
 
 from vibrobed_cases import ParamError
 from vibrobed_cases.cli import main
+from vibrobed_cases.params import read_toml
 from vibrobed_cases.sweep import MARKER, load_sweep, run_sweep
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "cases" / "examples" / "vibratedBed.toml"
@@ -188,13 +188,13 @@ def test_ctrl_c_exits_130_and_keeps_finished_cases(tmp_path, sweep_file, capsys,
 
 
 SHIPPED_SWEEPS = sorted(p for p in EXAMPLE.parent.glob("*.toml")
-                        if "vary" in tomllib.loads(p.read_text()))
+                        if "vary" in read_toml(p))
 
 
 @pytest.mark.parametrize("path", SHIPPED_SWEEPS, ids=lambda p: p.stem)
 def test_every_shipped_sweep_builds_the_cases_it_promises(path):
     """Each example sweep loads against its base; every case holds its fixed and varied values."""
-    raw = tomllib.loads(path.read_text())
+    raw = read_toml(path)
     lengths = [len(v) for v in raw["vary"].values()]
     sweep = load_sweep(path)
     assert len(sweep.cases) == (lengths[0] if raw.get("combine") == "zip" else math.prod(lengths))
