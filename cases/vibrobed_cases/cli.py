@@ -207,6 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cells-wide", type=int, default=6, help="column width in cells")
     p.add_argument("--branch", choices=("ergun", "linear"), default="ergun",
                    help="packed-bed branch: a U + b U^2 or a U through the origin")
+    p.add_argument("--plateau-tolerance", type=float, default=0.15,
+                   help="the plateau may fall this fraction below the bed weight (default 0.15)")
     p.add_argument("--plateau", choices=("weight", "measured"), default="weight",
                    help="Umf where the branch meets the bed weight (default) or the "
                    "measured plateau")

@@ -109,6 +109,8 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         raise UmfError(f"bed weight per area must be > 0 (got {weight!r})")
     if branch not in ("ergun", "linear"):
         raise UmfError(f"branch must be 'ergun' or 'linear' (got {branch!r})")
+    if not 0.0 < plateau_tolerance < 1.0:
+        raise UmfError(f"--plateau-tolerance must be in (0, 1) (got {plateau_tolerance!r})")
     idx = np.flatnonzero(np.isfinite(u) & np.isfinite(dp) & (u > 0))
     idx = idx[np.argsort(u[idx])]
     need = 2 if branch == "ergun" else 1
@@ -116,13 +118,8 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         raise UmfError(f"{len(idx)} usable run(s): the fit needs at least {need + 1} "
                        "(packed-bed branch and plateau)")
     ratio = dp / weight
-    top = idx[np.argmax(ratio[idx])]
-    if ratio[top] < 1.0 - plateau_tolerance:
-        raise UmfError(
-            f"no run reached the bed-weight plateau (dp >= {1 - plateau_tolerance:g} x "
-            f"{weight:.4g} Pa); the highest is dp/weight = {ratio[top]:.3f} at U = "
-            f"{u[top]:.4g} m/s: the bed never fluidized, add higher velocities")
     best = None
+    low_plateau = None      # the highest level of a split that left the branch but fell short
     for k in range(need, len(idx)):
         pk, pl = idx[:k], idx[k:]
         try:
@@ -132,12 +129,29 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         level = float(dp[pl].mean())
         fastest = pl[np.argmax(u[pl])]
         departed = (a * u[fastest] + b * u[fastest] ** 2) >= (1.0 + DEPARTURE) * dp[fastest]
+        if departed and level < (1.0 - plateau_tolerance) * weight:
+            low_plateau = level if low_plateau is None else max(low_plateau, level)
         if level < (1.0 - plateau_tolerance) * weight or not departed:
             continue
         cost = float(np.sum((dp[pk] - a * u[pk] - b * u[pk] ** 2) ** 2)
                      + np.sum((dp[pl] - level) ** 2))
         if best is None or cost < best[0]:
             best = (cost, pk, pl, a, b, level)
+    top = idx[np.argmax(ratio[idx])]
+    if best is None and low_plateau is None and ratio[top] < 1.0 - plateau_tolerance:
+        raise UmfError(
+            f"no run reached the bed-weight plateau (dp >= {1 - plateau_tolerance:g} x "
+            f"{weight:.4g} Pa); the highest is dp/weight = {ratio[top]:.3f} at U = "
+            f"{u[top]:.4g} m/s: the bed never fluidized, add higher velocities")
+    if best is None and low_plateau is not None:
+        # the bed left the packed branch, but its plateau is lower than the tolerance allows:
+        # in a narrow column the walls and the distributor carry part of the fluidized bed
+        ratio_low = low_plateau / weight
+        raise UmfError(
+            f"the runs that left the packed-bed branch carry {ratio_low:.3f} x the bed weight, "
+            f"below the {1 - plateau_tolerance:g} the fit accepts: the walls or the distributor "
+            f"hold the rest; accept such a plateau with --plateau-tolerance "
+            f"{(math.ceil(round((1.0 - ratio_low) * 100, 6)) + 1) / 100:g} (or widen the column)")
     if best is None:
         raise UmfError(
             f"the pressure drop still follows the packed-bed branch at the fastest run "
@@ -521,6 +535,8 @@ def measure(params_path: str | Path, overrides: list[str] | None = None,
     """Generate, run, fit and write umf.csv / umf.json / umf.png; return the summary."""
     if not 0 < average <= 1:
         raise UmfError(f"--average must be in (0, 1] (got {average})")
+    if not 0 < plateau_tolerance < 1:    # before any run: the fit would refuse it at the end
+        raise UmfError(f"--plateau-tolerance must be in (0, 1) (got {plateau_tolerance})")
     if jobs not in (1, 2):
         raise UmfError(f"--jobs must be 1 or 2 (got {jobs}); the machine has 2 cores")
     col = column(params_path, overrides, cells_wide, duration)
@@ -599,7 +615,8 @@ def command(args: Any) -> int:
     try:
         s = measure(args.params, args.set, args.velocities, args.output, jobs=args.jobs,
                     nice=args.nice, duration=args.duration, average=args.average,
-                    cells_wide=args.cells_wide, branch=args.branch, plateau=args.plateau)
+                    cells_wide=args.cells_wide, branch=args.branch,
+                    plateau_tolerance=args.plateau_tolerance, plateau=args.plateau)
     except UmfError as err:
         print(f"vibrobed-case umf: error: {err}", file=sys.stderr, flush=True)
         return 1

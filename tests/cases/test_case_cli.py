@@ -62,11 +62,18 @@ def _folder_without_cases(tmp_path: Path) -> list[str]:
     return ["status", str(tmp_path / "empty")]
 
 
+def _plateau_tolerance_out_of_range(tmp_path: Path) -> list[str]:
+    # refused before any column is written or run
+    return ["umf", str(EXAMPLE), "-o", str(tmp_path / "umf"), "--plateau-tolerance", "1.5"]
+
+
 @pytest.mark.parametrize("make_argv, words", [
     (_bad_parameter_file, ["vibrobed-case: invalid parameters in", "flow.U_Umf: must be > 0"]),
     (_existing_foreign_folder, ["vibrobed-case: error:", "is not a vibrobed-case case"]),
     (_folder_without_cases, ["vibrobed-case:", "neither a sweep folder nor a vibrobed-case"]),
-], ids=["ParamError", "FileExistsError", "SlurmError"])
+    (_plateau_tolerance_out_of_range, ["vibrobed-case umf: error:",
+                                       "--plateau-tolerance must be in (0, 1) (got 1.5)"]),
+], ids=["ParamError", "FileExistsError", "SlurmError", "UmfError"])
 def test_bad_data_exits_1(tmp_path, capsys, make_argv, words):
     argv = make_argv(tmp_path)
     assert main(argv) == 1
@@ -76,6 +83,8 @@ def test_bad_data_exits_1(tmp_path, capsys, make_argv, words):
         assert w in err, err
     if argv[0] == "new":                              # the user's folder is left as it was
         assert [p.name for p in (tmp_path / "mine").iterdir()] == ["notes.txt"]
+    if argv[0] == "umf":                              # nothing written, nothing run
+        assert not (tmp_path / "umf").exists()
 
 
 @pytest.mark.parametrize("argv", [

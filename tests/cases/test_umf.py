@@ -94,6 +94,23 @@ def test_a_bed_that_never_fluidizes_is_rejected():
         fit_umf(u, _ergun_curve(u, 0.42, 0.06), weight)
 
 
+def test_a_plateau_held_low_by_the_walls_names_the_tolerance_that_accepts_it():
+    # a narrow column whose walls carry 18 % of the fluidized bed: the default
+    # tolerance (15 %) refuses it, and the error says why and what accepts it
+    weight, umf = _bed()
+    u = np.array([0.3, 0.6, 1.2, 1.5, 1.8]) * umf
+    dp = np.minimum(_ergun_curve(u, 0.42, 0.06), 0.82 * weight)
+    with pytest.raises(UmfError, match=r"carry 0\.820 x the bed weight.*below the 0\.85.*"
+                                       r"--plateau-tolerance 0\.19") as refused:
+        fit_umf(u, dp, weight)
+    assert "still follows" not in str(refused.value)
+    fit = fit_umf(u, dp, weight, plateau_tolerance=0.19)
+    assert fit.umf == pytest.approx(umf, rel=1e-6)
+    assert fit.plateau == [2, 3, 4] and fit.plateau_ratio == pytest.approx(0.82)
+    with pytest.raises(UmfError, match="must be in \\(0, 1\\)"):
+        fit_umf(u, dp, weight, plateau_tolerance=1.2)
+
+
 def test_too_few_packed_runs_are_rejected():
     weight, umf = _bed()
     u = np.array([1.2, 1.5]) * umf
