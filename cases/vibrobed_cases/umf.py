@@ -88,6 +88,11 @@ class UmfFit:
 DEPARTURE = 0.05
 
 
+def _check_plateau_tolerance(plateau_tolerance: float) -> None:
+    if not 0.0 < plateau_tolerance < 1.0:
+        raise UmfError(f"--plateau-tolerance must be in (0, 1) (got {plateau_tolerance!r})")
+
+
 def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str = "ergun",
             plateau_tolerance: float = 0.15) -> UmfFit:
     """Umf from pressure drops dp [Pa] at superficial velocities u [m/s].
@@ -109,8 +114,7 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         raise UmfError(f"bed weight per area must be > 0 (got {weight!r})")
     if branch not in ("ergun", "linear"):
         raise UmfError(f"branch must be 'ergun' or 'linear' (got {branch!r})")
-    if not 0.0 < plateau_tolerance < 1.0:
-        raise UmfError(f"--plateau-tolerance must be in (0, 1) (got {plateau_tolerance!r})")
+    _check_plateau_tolerance(plateau_tolerance)
     idx = np.flatnonzero(np.isfinite(u) & np.isfinite(dp) & (u > 0))
     idx = idx[np.argsort(u[idx])]
     need = 2 if branch == "ergun" else 1
@@ -118,6 +122,7 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         raise UmfError(f"{len(idx)} usable run(s): the fit needs at least {need + 1} "
                        "(packed-bed branch and plateau)")
     ratio = dp / weight
+    floor = (1.0 - plateau_tolerance) * weight    # the lowest plateau the fit accepts
     best = None
     low_plateau = None      # the highest level of a split that left the branch but fell short
     for k in range(need, len(idx)):
@@ -129,9 +134,9 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         level = float(dp[pl].mean())
         fastest = pl[np.argmax(u[pl])]
         departed = (a * u[fastest] + b * u[fastest] ** 2) >= (1.0 + DEPARTURE) * dp[fastest]
-        if departed and level < (1.0 - plateau_tolerance) * weight:
+        if departed and level < floor:
             low_plateau = level if low_plateau is None else max(low_plateau, level)
-        if level < (1.0 - plateau_tolerance) * weight or not departed:
+        if level < floor or not departed:
             continue
         cost = float(np.sum((dp[pk] - a * u[pk] - b * u[pk] ** 2) ** 2)
                      + np.sum((dp[pl] - level) ** 2))
@@ -535,8 +540,7 @@ def measure(params_path: str | Path, overrides: list[str] | None = None,
     """Generate, run, fit and write umf.csv / umf.json / umf.png; return the summary."""
     if not 0 < average <= 1:
         raise UmfError(f"--average must be in (0, 1] (got {average})")
-    if not 0 < plateau_tolerance < 1:    # before any run: the fit would refuse it at the end
-        raise UmfError(f"--plateau-tolerance must be in (0, 1) (got {plateau_tolerance})")
+    _check_plateau_tolerance(plateau_tolerance)     # before any run, not after the last
     if jobs not in (1, 2):
         raise UmfError(f"--jobs must be 1 or 2 (got {jobs}); the machine has 2 cores")
     col = column(params_path, overrides, cells_wide, duration)
