@@ -143,10 +143,10 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
         if best is None or cost < best[0]:
             best = (cost, pk, pl, a, b, level)
     top = idx[np.argmax(ratio[idx])]
-    if best is None and low_plateau is None and ratio[top] < 1.0 - plateau_tolerance:
+    if best is None and low_plateau is None and dp[top] < floor:
         raise UmfError(
-            f"no run reached the bed-weight plateau (dp >= {1 - plateau_tolerance:g} x "
-            f"{weight:.4g} Pa); the highest is dp/weight = {ratio[top]:.3f} at U = "
+            f"no run reached the bed-weight plateau (dp >= {floor:.4g} Pa, "
+            f"{1 - plateau_tolerance:g} x the weight); the highest is dp/weight = {ratio[top]:.3f} at U = "
             f"{u[top]:.4g} m/s: the bed never fluidized, add higher velocities")
     if best is None and low_plateau is not None:
         # the bed left the packed branch, but its plateau is lower than the tolerance allows:
