@@ -1,7 +1,8 @@
 """vibroBed: measure the minimum fluidization velocity Umf in the solver itself.
 
-``vibrobed-case umf params.toml`` turns a parameter file into a narrow 2D
-column of the same bed (particles, gas, h0, alpha_init, friction model or
+``vibrobed-case umf params.toml`` turns a parameter file into a narrow
+column of the same bed (one cell thick, or the slab's cells and walls for a
+thin-3D two-fluid bed; particles, gas, h0, alpha_init, friction model or
 [dem] parcels, and cell size; no vibration, no inlet oscillation), runs the
 case's solver (two-fluid or CFD-DEM, from case.solver) at
 a ladder of superficial velocities (independent runs, each from the initial
@@ -213,7 +214,11 @@ class Column:
 
 def column(params_path: str | Path, overrides: list[str] | None = None, cells_wide: int = 6,
            duration: float = 3.0, freeboard: float = 1.0) -> Column:
-    """The narrow 2D column of the parameter file's bed (raw parameters)."""
+    """The narrow column of the parameter file's bed (raw parameters).
+
+    One cell thick (2D), except a two-fluid bed in a thin 3D slab, whose column keeps the
+    slab's cells and its front and back walls.
+    """
     if cells_wide < 2:
         raise UmfError(f"--cells-wide must be >= 2 (got {cells_wide})")
     if not duration > 0:
@@ -232,9 +237,12 @@ def column(params_path: str | Path, overrides: list[str] | None = None, cells_wi
     col.pop("inlet_oscillation", None)
     for key in [k for k in col.get("vibration", {}) if k.startswith("table")]:
         del col["vibration"][key]      # a shaker table: still, like the sine at A = 0
+    # a two-fluid bed's front and back walls exist only on a 3D mesh, so its column keeps them;
+    # a CFD-DEM column needs one gas cell across: the parcels' walls are set by bed.thickness
+    geometry = v["bed"]["geometry"] if not dem else "2D"
     sets = {
         "case.title": f"Umf column of {Path(params_path).name}",
-        "bed.width": cells_wide * cell, "bed.height": ny * cell, "bed.geometry": "2D",
+        "bed.width": cells_wide * cell, "bed.height": ny * cell, "bed.geometry": geometry,
         "mesh.cell_size": cell, "mesh.min_cells": 1,
         "vibration.amplitude": 0.0,
         "time.end_periods": duration / period, "time.write_periods": duration / period,

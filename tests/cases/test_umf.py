@@ -160,6 +160,20 @@ def test_column_is_the_same_bed_narrow_and_still(tmp_path):
     assert col.weight == pytest.approx((p["rho_p"] - 1.2) * p["alpha_init"] * theory.GRAVITY * h0)
 
 
+def test_a_thin_3d_two_fluid_bed_keeps_its_front_and_back_walls_in_the_column(tmp_path):
+    # the two-fluid bed's walls exist only on its 3D mesh: a one-cell column would drop them
+    sets = ["bed.geometry=3D", "bed.thickness=0.012", "mesh.cell_size=0.004"]
+    col = column(TUTORIAL, sets, cells_wide=6, duration=1.0)
+    params = make_runs(col, [0.05], tmp_path)[0].params
+    assert params.values["bed"]["geometry"] == "3D"
+    assert params.resolved["cells"][0] == 6 and params.resolved["cells"][2] == 3
+    mesh = _column_files(params)["system/blockMeshDict"]
+    assert "empty" not in mesh
+    flat = make_runs(column(TUTORIAL, sets[1:], cells_wide=6, duration=1.0), [0.05],
+                     tmp_path / "flat")[0].params
+    assert flat.resolved["cells"][2] == 1 and "empty" in _column_files(flat)["system/blockMeshDict"]
+
+
 def test_cfddem_column_keeps_the_parcels_and_reads_the_void_fraction(tmp_path):
     base = load(DEM_EXAMPLE)
     col = column(DEM_EXAMPLE, [], cells_wide=8, duration=0.5)
