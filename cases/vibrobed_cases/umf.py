@@ -147,8 +147,9 @@ def fit_umf(u: Sequence[float], dp: Sequence[float], weight: float, branch: str 
     if best is None and low_plateau is None and dp[top] < floor:
         raise UmfError(
             f"no run reached the bed-weight plateau (dp >= {floor:.4g} Pa, "
-            f"{1 - plateau_tolerance:g} x the weight); the highest is dp/weight = {ratio[top]:.3f} at U = "
-            f"{u[top]:.4g} m/s: the bed never fluidized, add higher velocities")
+            f"{1 - plateau_tolerance:g} x the weight); the highest is dp/weight = "
+            f"{ratio[top]:.3f} at U = {u[top]:.4g} m/s: the bed never fluidized, "
+            "add higher velocities")
     if best is None and low_plateau is not None:
         # the bed left the packed branch, but its plateau is lower than the tolerance allows:
         # in a narrow column the walls and the distributor carry part of the fluidized bed
