@@ -15,7 +15,9 @@ Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.
    snapshots, the lateral profile of the upper bed, whose r one and two
    periods on and lateral shift show whether rows alternate (a lattice), and
    the mean spatial autocorrelation map (:mod:`vibrobed.pattern`), whose peaks
-   give the lattice's spacings without grouping bubbles into rows.
+   give the lattice's spacings without grouping bubbles into rows, and the
+   packing at the base, where the next row forms, against the bubbles above
+   it (:mod:`vibrobed.rowbirth`).
 
 Memory is independent of the run length: the correlator keeps the frames
 within the largest lag, the bubble statistics keep running sums, the snapshot
@@ -42,6 +44,7 @@ from .frames import (ROW_BAND, SLOSHING_MODES, BedWindowSettings, Frame, PixelGr
                      bed_window, lateral_profile, row_band, surface_mode_amplitudes)
 from .pattern import PatternAutocorrelation
 from .report import SUMMARY_NAME, write_csv, write_json
+from .rowbirth import RowBirth, RowBirthSettings
 from .sources import FrameSource
 
 #: Window modes: 'auto' = 'bed' unless the source's grid is a window the user gave.
@@ -279,6 +282,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                              None if period is None else 0.5 * period, settings.spin_up)
     profiles: list[Frame] = []  # lateral profiles of the upper bed (lateral_rows_summary)
     pattern = PatternAutocorrelation(settings.spin_up)
+    birth = RowBirth(RowBirthSettings(period, settings.spin_up)) if period else None
     frames_read = 0
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
                     leave=False)
@@ -297,6 +301,8 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
             frames_read += 1
             frame = full if window.is_whole else full.cropped(window)
             pattern.push(frame)
+            if birth is not None:
+                birth.push(frame)
             if correlator is not None:
                 correlator.push(frame)
                 profiles.append(lateral_profile(frame))
@@ -351,6 +357,10 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                                  f"{name} ({window.mode} window)".strip())
         summary["figures"].append("correlation.png")
     summary["pattern"] = pattern.spacing().as_dict()
+    if birth is not None and birth.grid is not None and birth.grid.ny >= 2:
+        summary["row_birth"] = birth.summary()
+        plots.row_birth(summary["row_birth"], output / "row_birth.png", f"{name} ({window.mode} window)".strip())
+        summary["figures"].append("row_birth.png")
     if pattern.frames:
         plots.pattern_map(pattern.mean(), window.grid.pixel_size, summary["pattern"], output / "pattern.png",
                           f"{name} ({window.mode} window)".strip())

@@ -30,6 +30,7 @@ from .bubbles import DEFAULT_THRESHOLDS, DetectionSettings, check_threshold
 from .errors import VibrobedError
 from .readers import frame_motion_frequency, frame_motion_start
 from .report import load_summary, markdown_report, prepare_output_dir, refuse_existing_file, write_csv, write_json
+from .rowbirth import describe as describe_row_birth
 from .sources import KINDS, SourceOptions, open_source
 
 EXIT_INPUT_ERROR = 1
@@ -257,6 +258,8 @@ def _print_summary(summary: dict) -> None:
             line += ")" if pattern["row_shift"] is None else (
                 f", shifted {pattern['row_shift']:.2f} lambda_H; triangular 0.5, aligned 0)")
         print(line)
+    if summary.get("row_birth"):
+        print(f"  {describe_row_birth(summary['row_birth'])}")
     for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r"), ("r_lateral", "lateral r")):
         for label, stat in correlation.get(key, {}).items():
             undefined = stat.get("undefined_after_spin_up", 0)

@@ -314,3 +314,35 @@ def pattern_map(mean: np.ndarray, pixel_size: float, spacing: dict, path: Path, 
     ax.set_title(title, fontsize=8)
     figure.tight_layout()
     return _save(figure, path)
+
+
+
+def row_birth(summary: dict, path: Path, title: str = "") -> Path:
+    """The base packing against the gas above it (vibrobed.rowbirth): pooled r against height
+    over all frames (left), and against height and the phase of the vibration period (right);
+    r > 0 where the base is denser below the bubbles at that height than between them."""
+    height = 1000 * np.asarray(summary["height"], dtype=float)
+    figure = _figure(7.2, 4.2)
+    left, right = figure.subplots(1, 2, sharey=True, gridspec_kw={"width_ratios": [1, 2]})
+    left.plot(_as_floats(summary["r"]), height, "k-")
+    left.axvline(0.0, color="0.5", lw=0.8)
+    for ax in (left, right):
+        ax.axhspan(1000 * summary["base_band"][0], 1000 * summary["base_band"][1], color="tab:orange", alpha=0.25,
+                   lw=0)
+    left.set_xlim(-1.05, 1.05)
+    left.set_xlabel("r(base solids, gas at y)")
+    left.set_ylabel("height y in the window [mm]")
+    left.text(0.03, 0.99, "base band shaded", transform=left.transAxes, va="top", fontsize=7)
+    phases = summary["by_phase"]
+    bins = len(phases["phase"])
+    grid = np.array([_as_floats(column) for column in phases["r"]]).T  # (heights, phases)
+    image = right.imshow(grid, origin="lower", aspect="auto", cmap="RdBu_r", vmin=-1.0, vmax=1.0,
+                         interpolation="nearest", extent=(0.0, 1.0, height[0] - 0.5 * (height[1] - height[0]),
+                                                          height[-1] + 0.5 * (height[1] - height[0])))
+    figure.colorbar(image, ax=right, label="pooled r: > 0 denser below the bubbles at y")
+    right.set_xlabel(f"phase of the vibration period, t mod T over T ({bins} bins)")
+    said = ", ".join(f"{n}" for n in phases["frames"])
+    right.set_title(f"frames per bin: {said}", fontsize=7)
+    figure.suptitle(f"{title}: base packing against the bubbles above".strip(": "), fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)

@@ -168,6 +168,34 @@ def test_a_bed_that_only_heaves_never_reads_as_structured(tmp_path):
     assert _r(full) > 0.99
 
 
+def test_base_packing_below_rows_in_a_heaving_bed_and_none_without_bubbles(tmp_path):
+    """Rows of bubbles at fixed lateral places (50 mm apart) in the heaving bed, over a base
+    15 mm deep that is denser below them (0.63 against 0.57): the bed window's base correlates
+    positively with the gas at the rows' heights; a bed that only heaves has nothing to say."""
+    lattice = Lattice(bed_height=GRID.y1)
+    x, y = GRID.pixel_centres()
+    offset = (x - lattice.x_first + lattice.lambda_h / 2) % lattice.lambda_h - lattice.lambda_h / 2
+    background = np.where(y < 0.015, np.where(np.abs(offset) < lattice.diameter / 2, 0.63, 0.57), 0.6)
+
+    def aligned(time: float, _index: int) -> np.ndarray:
+        centres = lattice.centres(time, GRID.x1 - GRID.x0).copy()
+        centres[:, 0] = lattice.x_first + np.round((centres[:, 0] - lattice.x_first) / lattice.lambda_h) \
+            * lattice.lambda_h
+        return centres
+
+    source = FrameSource("synthetic", "rows over a packed base", GRID, len(TIMES),
+                         lambda: heaving_frames(GRID, BED, TIMES, aligned, background=background))
+    summary = _analyse(source, tmp_path, "bed")
+    birth = summary["row_birth"]
+    print(f"rows over a base packed below them: r {birth['min']:+.2f} .. {birth['max']:+.2f} at "
+          f"{birth['max_height'] * 1e3:.0f} mm")
+    assert birth["max"] > 0.8 and birth["min"] > -0.3
+    assert birth["base_band"][0] >= summary["window"]["y0"] - 1e-12
+    assert "row_birth.png" in summary["figures"] and (tmp_path / "bed" / "row_birth.png").exists()
+    heave = _analyse(_source(), tmp_path / "heave", "bed")["row_birth"]
+    assert heave["max"] is None and all(r is None for r in heave["r"])
+
+
 def test_window_lies_between_the_distributor_margin_and_the_lowest_surface_after_spin_up(tmp_path):
     summary = _analyse(_source(random_centres(GRID, BED, bubbles=8)), tmp_path, bubbles=True, snapshots=3)
     window = summary["window"]
