@@ -19,10 +19,11 @@ Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.
    packing at the base, where the next row forms, against the bubbles above
    it (:mod:`vibrobed.rowbirth`).
 
-Memory is independent of the run length: the correlator keeps the frames
-within the largest lag, the bubble statistics keep running sums, the snapshot
-strip a handful of frames, the first pass one summed frame and one surface
-height per frame, the row measure one pixel row per frame, the pattern one
+Memory grows with the run length only by a few numbers per frame: the
+correlator keeps the frames within the largest lag, the bubble statistics keep
+running sums, the snapshot strip a handful of frames, the first pass one summed
+frame and one surface height per frame, the row measure one pixel row per
+frame, the base packing two numbers per window row per frame, the pattern one
 summed autocorrelation map.
 
 License: GPL-3.0-or-later
