@@ -316,7 +316,6 @@ def pattern_map(mean: np.ndarray, pixel_size: float, spacing: dict, path: Path, 
     return _save(figure, path)
 
 
-
 def row_birth(summary: dict, path: Path, title: str = "") -> Path:
     """The base packing against the gas above it (vibrobed.rowbirth): pooled r against height
     over all frames (left), and against height and the phase of the vibration period (right);

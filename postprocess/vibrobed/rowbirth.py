@@ -3,9 +3,9 @@
 In the paper's discrete simulations (Guo, Boyce et al., PNAS 2021, Fig. 5) the particles sink
 around each rising bubble and pack densely at the distributor below it; the next row then forms
 where the base stayed loose, halfway between the bubbles above, and the lattice repeats every
-two periods.  In a bed whose rows stand one above the other the base below a bubble must stay
-loose instead.  This measure asks the frames of a bed window which of the two happens, without
-detecting a single bubble.
+two periods.  A bed whose rows stand one above the other forms each row below the last one.
+This measure asks the frames of a bed window what the base does, without detecting a single
+bubble.
 
 Per frame, the lateral profile of the base (the column means of the solids fraction over
 BASE_BAND, a fraction of the window height from the bottom, less its lateral mean) is correlated
@@ -16,13 +16,17 @@ after the spin-up:
 
 the mean of each frame's Pearson r weighted by |b| |g_y|: frames with strong profiles weigh more,
 frames without bubbles at y (a flat row) drop out, and r(y) = 1 when the base is denser below
-the bubbles at y in every frame that has any, however seldom bubbles pass there.  r(y) > 0: the base is denser below the bubbles at height y than between them; < 0:
-looser below them (the base's own voids, under bubbles at y, give the same sign).  A triangular
-lattice whose base packs below the row above shows r > 0 at that row's height and r < 0 a row
-higher (the row above it, offset by half a spacing); aligned rows over a loose base show r < 0
-at every row.  The pooled r is also given per phase of the vibration period (bins of t mod T), so the phase before a row forms can be read apart from the one after.  Within the
-base band gas and solids are the same field, r = -1 there; heights below ``min_height`` (the
-base band's top plus ``BASE_GAP`` of the window) are left out of the extremes.
+the bubbles at y in every frame that has any, however seldom bubbles pass there.
+
+- r(y) > 0: the base is denser below the bubbles at height y than between them;
+- r(y) < 0: looser below them (the base's own voids, under bubbles at y, give the same sign).
+
+A triangular lattice whose base packs below the row above shows r > 0 at that row's height and
+r < 0 a row higher (the row above it, offset by half a spacing); aligned rows over a loose base
+show r < 0 at every row.  The pooled r is also given per phase of the vibration period (bins of
+t mod T), so the phase before a row forms can be read apart from the one after.  Within the base
+band gas and solids are the same field, r = -1 there; heights below ``searched_from`` (the base
+band's top plus ``BASE_GAP`` of the window) are left out of the extremes.
 
 License: GPL-3.0-or-later
 """
@@ -132,7 +136,7 @@ class RowBirth:
             return {"frames": 0}
         heights = grid.y_centres()
         r0, r1 = row_band(grid, s.base_band)
-        min_height = grid.y0 + r1 * grid.pixel_size + BASE_GAP * (grid.y1 - grid.y0)
+        searched_from = grid.y0 + r1 * grid.pixel_size + BASE_GAP * (grid.y1 - grid.y0)
         products, norms = np.array(self.products), np.array(self.norms)
 
         def pooled(rows: np.ndarray) -> np.ndarray:
@@ -142,20 +146,20 @@ class RowBirth:
 
         as_list = lambda values: [None if not np.isfinite(v) else float(v) for v in values]
         curve = pooled(np.ones(len(self.times), dtype=bool))
-        searched = (heights >= min_height) & np.isfinite(curve)
+        searched = (heights >= searched_from) & np.isfinite(curve)
         out: dict = {
             "frames": len(self.times),
             "base_band": [grid.y0 + r0 * grid.pixel_size, grid.y0 + r1 * grid.pixel_size],
-            "min_height": float(min_height),
+            "searched_from": float(searched_from),
             "height": heights.tolist(),
             "r": as_list(curve),
-            "max": None, "max_height": None, "min": None, "min_height_of_min": None,
+            "max": None, "max_height": None, "min": None, "min_height": None,
         }
         if searched.any():
             index = np.flatnonzero(searched)
             hi, lo = index[np.argmax(curve[index])], index[np.argmin(curve[index])]
             out.update({"max": float(curve[hi]), "max_height": float(heights[hi]),
-                        "min": float(curve[lo]), "min_height_of_min": float(heights[lo])})
+                        "min": float(curve[lo]), "min_height": float(heights[lo])})
         bins = self.phase_bins()
         # frames at k T / N must not fall into the bin below by rounding
         which = np.floor((np.asarray(self.times) / s.period % 1.0) * bins + 1e-6).astype(int) % bins
@@ -172,9 +176,10 @@ class RowBirth:
 def describe(summary: dict) -> str:
     """One line for the terminal."""
     if not summary.get("frames") or summary.get("max") is None:
-        return f"base packing against the bubbles above: undefined ({summary.get('frames', 0)} frames, no lateral structure)"
+        return (f"base packing against the bubbles above: undefined ({summary.get('frames', 0)} frames, "
+                "no lateral structure)")
     mm = lambda v: f"{1000 * v:.0f} mm"
     return (f"base packing (y {mm(summary['base_band'][0])}-{mm(summary['base_band'][1])}) against the gas above, "
             f"{summary['frames']} frames: r up to {summary['max']:+.2f} at y {mm(summary['max_height'])} "
-            f"(denser below those bubbles), down to {summary['min']:+.2f} at y {mm(summary['min_height_of_min'])} "
+            f"(denser below those bubbles), down to {summary['min']:+.2f} at y {mm(summary['min_height'])} "
             f"(looser below them)")

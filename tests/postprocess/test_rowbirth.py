@@ -60,7 +60,7 @@ def test_the_base_packing_takes_the_sign_of_the_packing_below_the_bubbles(dense_
         assert summary["min"] < -0.8 and summary["max"] < 0.3
     # Within the base band gas and solids are one field: r = -1 there, and it is not searched.
     assert _height_r(summary, 0.005) == pytest.approx(-1.0, abs=0.05)
-    assert summary["min_height"] > summary["base_band"][1]
+    assert summary["searched_from"] > summary["base_band"][1]
 
 
 def test_a_triangular_lattice_over_a_base_dense_below_one_row_changes_sign_a_row_higher():
