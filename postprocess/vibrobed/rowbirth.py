@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import VibrobedError
-from .frames import Frame, row_band
+from .frames import Frame, lateral_profile, row_band
 
 #: the base band, fractions of the window height from the bottom
 BASE_BAND = (0.0, 0.15)
@@ -63,13 +63,10 @@ class RowBirthSettings:
             raise VibrobedError(f"row birth: {self.phase_bins} phase bins: at least 1 is needed")
 
 
-def base_profile(data: np.ndarray, band: tuple[float, float], grid) -> np.ndarray:
-    """The lateral deviation of the band's column means of the solids fraction ``data``;
-    columns without data count as the mean (deviation 0)."""
-    r0, r1 = row_band(grid, band)
-    with np.errstate(invalid="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns (outside the mesh)
-        values = np.nanmean(data[r0:r1], axis=0).astype(np.float64)
+def base_profile(frame: Frame, band: tuple[float, float]) -> np.ndarray:
+    """The lateral deviation of the band's column means of the frame's solids fraction
+    (frames.lateral_profile less its mean); columns without data count as the mean (deviation 0)."""
+    values = lateral_profile(frame, band).data[0]
     if not np.isfinite(values).any():
         return np.zeros_like(values)
     return np.where(np.isfinite(values), values - np.nanmean(values), 0.0)
@@ -107,7 +104,7 @@ class RowBirth:
             self.grid = frame.grid
         elif frame.grid.nx != self.grid.nx or frame.grid.ny != self.grid.ny:
             return  # a frame on another grid is not part of this window
-        base = base_profile(frame.data, s.base_band, frame.grid)
+        base = base_profile(frame, s.base_band)
         gas = gas_rows(frame.data)
         floor = RMS_FLOOR * np.sqrt(base.size)
         base_norm = float(np.sqrt(base @ base))

@@ -10,7 +10,7 @@ import pytest
 
 from synthetic import Lattice, bed_frame
 from vibrobed.errors import VibrobedError
-from vibrobed.frames import PixelGrid
+from vibrobed.frames import Frame, PixelGrid
 from vibrobed.rowbirth import RowBirth, RowBirthSettings, base_profile, gas_rows
 
 GRID = PixelGrid(0.0, 0.2, 0.0, 0.12, 1e-3)  # a bed window: no freeboard
@@ -108,7 +108,7 @@ def test_profiles_and_settings():
     data = np.full((10, 4), 0.6)
     data[0, 2] = 0.64  # the base denser in column 2
     data[8:, 1] = np.nan  # no data there
-    base = base_profile(data, (0.0, 0.1), grid)
+    base = base_profile(Frame(data, 0.0, grid), (0.0, 0.1))
     assert base.sum() == pytest.approx(0.0, abs=1e-12) and np.argmax(base) == 2
     gas = gas_rows(data)
     assert gas[9, 1] == 0.0 and np.allclose(gas[5], 0.0)
