@@ -33,13 +33,12 @@ License: GPL-3.0-or-later
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from .errors import VibrobedError
-from .frames import Frame, lateral_profile, row_band
+from .frames import Frame, lateral_profile, row_band, row_deviation
 
 #: the base band, fractions of the window height from the bottom
 BASE_BAND = (0.0, 0.15)
@@ -73,12 +72,9 @@ def base_profile(frame: Frame, band: tuple[float, float]) -> np.ndarray:
 
 
 def gas_rows(data: np.ndarray) -> np.ndarray:
-    """The gas fraction of every pixel row less that row's mean (no data: 0)."""
-    gas = 1.0 - data.astype(np.float64)
-    with np.errstate(invalid="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        means = np.nanmean(gas, axis=1, keepdims=True)
-    return np.where(np.isfinite(gas) & np.isfinite(means), gas - means, 0.0)
+    """The gas fraction of every pixel row less that row's mean (no data: 0): minus the solids
+    fraction's row deviation."""
+    return -row_deviation(data)[0]
 
 
 class RowBirth:
