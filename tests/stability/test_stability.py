@@ -103,6 +103,27 @@ def test_guoboyce_bed_started_at_alpha_max_survives(tmp_path):
     assert r.max_alpha <= 0.63 + scenes.ALPHA_EXCESS and r.mass_error <= scenes.MASS_RTOL
 
 
+def test_a_slam_the_time_step_misses_stops_with_the_mid_run_remedy_which_works(tmp_path):
+    """Gamma = 3.6 (A = 30 mm at 5 Hz) at Courant 5 and 10 steps a period: the bed's landing
+    compacts it within one step and the implicit particle-pressure solve diverges after many
+    sound steps.  The stop must say so, name maxCo and the steps per period and the restart;
+    the same bed at Courant 0.1 must run through its landing."""
+    slam = {"vibration.amplitude": 0.03, "time.max_co": 5.0, "time.min_steps_per_period": 10}
+    r = scenes.run_tfm(scenes.Scene("slam", "Gamma 3.6 at Courant 5", slam), "GuoBoyce",
+                       tmp_path / "co5", ranks=1, end_periods=1)
+    assert r.status == scenes.STOPPED, r.reason
+    stop = (Path(r.case) / "log.vibratedTwoPhaseEulerFoam").read_text().split("FOAM FATAL", 1)[1]
+    assert "alpha.particles left [0, 1)" in stop
+    assert "steps from a packing of at most 0.58" in stop
+    assert "Lower maxCo" in stop and "startFrom latestTime" in stop
+    assert "Initial packing" not in stop            # not the over-packed start's text
+    remedy = dict(slam, **{"time.max_co": 0.1, "time.min_steps_per_period": 200})
+    r = scenes.run_tfm(scenes.Scene("slam-remedy", "Gamma 3.6 at Courant 0.1", remedy),
+                       "GuoBoyce", tmp_path / "co01", ranks=1, end_periods=1)
+    assert r.status == scenes.SURVIVED, r.reason
+    assert r.mass_error <= scenes.MASS_RTOL
+
+
 def test_two_ranks_give_the_serial_answer(tmp_path):
     """The suite runs decomposed: lift-off (the most violent TFM scene) on 2 ranks must follow
     the serial run (pressure drop, solids mass, bed height at every step within 1e-4)."""

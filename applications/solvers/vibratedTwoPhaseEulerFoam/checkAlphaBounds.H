@@ -48,20 +48,43 @@
             << runTime.timeName() << ": " << nBad
             << " cell(s) with NaN/Inf or a value outside [0, 1) (min " << aMin
             << ", max " << aMax << "; first bad cell " << badCell
-            << " on processor " << Pstream::myProcNo() << ")." << nl
-            << "    The solids pressure is too stiff for the implicit"
-            << " particle-pressure solve.  Initial packing: max "
-            << alpha1StartMax << " against alphaMax " << phase1.alphaMax()
-            << " (constant/phaseProperties); a packing above alphaMax needs a"
-            << " frictional model defined there (SchaefferAlphaMax)." << nl
-            << "    GuoBoyce and SrivastavaSundaresan diverge at alphaMax:"
-            << " start where dPf/dalpha is below about 1e7 Pa (see"
-            << " frictionalCurves): GuoBoyce alpha <= alphaMax,"
-            << " SrivastavaSundaresan (Fr 0.05, r 2, s 5)"
-            << " alpha <= alphaMax - 0.025.  A smaller deltaT alone does"
-            << " not make an over-packed start sound (3e-6 s runs, but the bed"
-            << " is blown apart)."
-            << exit(FatalError);
+            << " on processor " << Pstream::myProcNo() << ")." << nl;
+
+        // In the first steps the cause is the field the run started from;
+        // later it is a compaction the time step did not resolve.
+        const label stepsRun = runTime.timeIndex() - runTime.startTimeIndex();
+        if (stepsRun <= 10)
+        {
+            FatalError
+                << "    The solids pressure is too stiff for the implicit"
+                << " particle-pressure solve.  Initial packing: max "
+                << alpha1StartMax << " against alphaMax " << phase1.alphaMax()
+                << " (constant/phaseProperties); a packing above alphaMax needs"
+                << " a frictional model defined there (SchaefferAlphaMax)." << nl
+                << "    GuoBoyce and SrivastavaSundaresan diverge at alphaMax:"
+                << " start where dPf/dalpha is below about 1e7 Pa (see"
+                << " frictionalCurves): GuoBoyce alpha <= alphaMax,"
+                << " SrivastavaSundaresan (Fr 0.05, r 2, s 5)"
+                << " alpha <= alphaMax - 0.025.  A smaller deltaT alone does"
+                << " not make an over-packed start sound (3e-6 s runs, but the"
+                << " bed is blown apart)." << nl;
+        }
+        else
+        {
+            FatalError
+                << "    It ran " << stepsRun << " steps from a packing of at"
+                << " most " << alpha1StartMax << " (alphaMax "
+                << phase1.alphaMax() << "), so the bed was compacted during"
+                << " the run (an impact on the base, a collapsing void) faster"
+                << " than this time step resolves, and the implicit"
+                << " particle-pressure solve of the frictional pressure"
+                << " diverged." << nl
+                << "    Lower maxCo in system/controlDict (time.max_co of a"
+                << " vibroBed parameter file) or raise the steps per period"
+                << " (maxDeltaT; time.min_steps_per_period), then restart from"
+                << " the last written time (startFrom latestTime)." << nl;
+        }
+        FatalError << exit(FatalError);
     }
 
     if (aMax > alpha1Ceiling)
