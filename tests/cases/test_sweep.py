@@ -201,5 +201,7 @@ def test_every_shipped_sweep_builds_the_cases_it_promises(path):
     assert len({c.name for c in sweep.cases}) == len(sweep.cases)
     for case in sweep.cases:
         for key, value in (raw.get("set", {}) | case.point).items():
-            section, name = key.split(".")
-            assert case.params.values[section][name] == pytest.approx(value), (case.name, key)
+            held = case.params.values
+            for part in key.split("."):      # section.key, or section.table.key
+                held = held[part]
+            assert held == pytest.approx(value), (case.name, key)
