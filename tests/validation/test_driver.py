@@ -86,3 +86,27 @@ def test_set_by_applies_only_to_the_matching_point():
     runs = drv.expand(drv.SCENES, "quick", ["frequency"])
     by_f = {r.frequency: r.overrides for r in runs}
     assert by_f[6.0]["time.max_co"] == 0.3 and "time.max_co" not in by_f[4.0]
+
+
+def test_slab_profile_changes_the_bed_and_only_guo_boyces_delta():
+    # the profile's set table reaches every run; its per-model table only the named model
+    runs = drv.expand(drv.SCENES, "slab", ["ladder", "free", "ss125"])
+    assert {r.model for r in runs} == {"SchaefferAlphaMax", "SrivastavaSundaresan", "GuoBoyce"}
+    assert all(r.overrides["bed.geometry"] == "3D" and r.cell_mm == 2.0 for r in runs)
+    for r in runs:
+        has_delta = "friction.coefficients.delta" in r.overrides
+        assert has_delta == (r.model == "GuoBoyce")
+    # every model runs at the same gas velocity (one Umf for the slab)
+    assert len({r.overrides["flow.Umf"] for r in runs}) == 1
+    op = drv.operating_point(drv.tomllib.loads(drv.SCENES.read_text()), "slab")
+    assert op["Umf"] == runs[0].overrides["flow.Umf"] != OP["Umf"]
+    # the quick profile is untouched by the slab's tables
+    assert all("bed.geometry" not in r.overrides
+               for r in drv.expand(drv.SCENES, "quick", ["ladder", "free"]))
+
+
+def test_unknown_profile_stops_with_the_profiles_it_has(capsys, tmp_path):
+    rc = drv.main(["--profile", "nosuch", "--runs-dir", str(tmp_path), "--list"])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert "nosuch" in err and "quick" in err and "slab" in err

@@ -64,10 +64,22 @@ def _fmt(x: float) -> str:
     return f"{x:g}"
 
 
-def operating_point(spec: dict) -> dict:
-    """The model's U/Umf of the paper's structured (1.37) and SS-only (1.25) conditions."""
-    common = spec.get("common", {})
+def profile_common(spec: dict, profile: str | None) -> dict[str, object]:
+    """The --set overrides of every TFM run of a profile: [common], then the profile's ``set``
+    table (a profile may change the bed itself, e.g. the thin-3D slab)."""
+    common = dict(spec.get("common", {}))
+    if profile is not None:
+        common.update(spec["profile"][profile].get("set", {}))
+    return common
+
+
+def operating_point(spec: dict, profile: str | None = None) -> dict:
+    """The model's U/Umf of the paper's structured (1.37) and SS-only (1.25) conditions; a
+    profile's ``operating_point`` table overrides the file's."""
+    common = profile_common(spec, profile)
     op = dict(spec.get("operating_point", {}))
+    if profile is not None:
+        op.update(spec["profile"][profile].get("operating_point", {}))
     ss = spec.get("scene", {}).get("ss125", {}).get("set", {})
     op.setdefault("paper_U_Umf", 1.37)
     op.setdefault("paper_U_Umf_ss", 1.25)
@@ -99,7 +111,7 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
     """The runs the chosen scenes need (shared runs appear once, listing every scene)."""
     spec = tomllib.loads(scenes_file.read_text())
     prof = spec["profile"][profile]
-    common = dict(spec.get("common", {}))
+    common = profile_common(spec, profile)
     runs: dict[str, Run] = {}
     for sname in wanted:
         if sname == "theory":
@@ -135,8 +147,10 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                     ov = dict(common)
                     ov.update(scene.get("set", {}))
                     ov.update(pt)
-                    ov.update(point_overrides(scene, ov))
                     ov["friction.model"] = model
+                    # the profile's per-model settings, then the scene's per-point ones
+                    ov.update(prof.get("model_set", {}).get(model, {}))
+                    ov.update(point_overrides(scene, ov))
                     ov["mesh.cell_size"] = f"{_fmt(cell)} mm"
                     ov["time.end_periods"] = periods
                     ov["analysis.spin_up_periods"] = prof["spin_up_periods"]
@@ -304,14 +318,18 @@ def main(argv: list[str] | None = None) -> int:
                     help="scenes to run (default: all)")
     ap.add_argument("--quick", action="store_true",
                     help="the quick profile of the scenes file (4/3/2 mm ladder, 20 periods)")
-    ap.add_argument("--profile", choices=("quick", "full"), default=None,
-                    help="profile of scenes.toml (default: full, or quick with --quick)")
+    ap.add_argument("--profile", default=None,
+                    help="profile of the scenes file: quick, full, slab (the thin-3D slab at "
+                         "the paper's width, where the two-fluid lattice forms) or one of your "
+                         "own (default: full, or quick with --quick)")
     ap.add_argument("--jobs", type=int, default=2, help="TFM runs at a time (1 rank each)")
     ap.add_argument("--nice", type=int, default=10, help="nice level of the runs (0 = off)")
     ap.add_argument("--runs-dir", type=Path, default=None,
                     help="where the cases live (default ~/.cache/vibrobed/validation/<profile>)")
     ap.add_argument("--scenes-file", type=Path, default=SCENES)
-    ap.add_argument("--report-dir", type=Path, default=REPO / "docs" / "reports")
+    ap.add_argument("--report-dir", type=Path, default=None,
+                    help="where the reports go (default: the profile's report_dir, else "
+                         "docs/reports)")
     ap.add_argument("--list", action="store_true", help="list the runs and their state, run none")
     ap.add_argument("--no-run", action="store_true", help="only (re)write the report")
     ap.add_argument("--no-report", action="store_true", help="run, but do not write the report")
@@ -324,6 +342,13 @@ def main(argv: list[str] | None = None) -> int:
                     help="start no new run after this many minutes (report what finished)")
     args = ap.parse_args(argv)
     profile = args.profile or ("quick" if args.quick else "full")
+    spec = tomllib.loads(args.scenes_file.read_text())
+    if profile not in spec.get("profile", {}):
+        print(f"vibrobed-validate: no profile '{profile}' in {args.scenes_file} (its profiles: "
+              f"{', '.join(spec.get('profile', {}))})", file=sys.stderr)
+        return 2
+    if args.report_dir is None:
+        args.report_dir = REPO / spec["profile"][profile].get("report_dir", "docs/reports")
     runs_dir = (args.runs_dir or Path.home() / ".cache" / "vibrobed" / "validation" / profile)
     runs_dir = runs_dir.resolve()
     runs_dir.mkdir(parents=True, exist_ok=True)
@@ -371,9 +396,8 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 segment.append(r)
     records = [collect(r, runs_dir) for r in runs]
-    spec = tomllib.loads(args.scenes_file.read_text())
     out = {"profile": profile, "profile_settings": spec["profile"][profile],
-           "operating_point": operating_point(spec),
+           "operating_point": operating_point(spec, profile),
            "scenes": args.scenes, "runs_dir": str(runs_dir), "runs": records}
     (runs_dir / "runs.json").write_text(json.dumps(out, indent=1))
     say(f"vibrobed-validate: {sum(r['done'] for r in records)}/{len(records)} runs finished; "

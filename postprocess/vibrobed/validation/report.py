@@ -509,8 +509,10 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
             + (f" + {', '.join(f'{c:g}' for c in ps.get('extra_cells', []))} mm (scene `fine`)"
                if ps.get("extra_cells") else "") + ", "
             f"{ps['end_periods']:g} periods simulated ({ps['end_periods'] / 5:g} s at 5 Hz), "
-            f"first {ps['spin_up_periods']:g} periods not correlated; 2D bed 0.20 × 0.35 m, "
-            "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, phi = 28.5°, 1 rank per run. "
+            f"first {ps['spin_up_periods']:g} periods not correlated; "
+            f"{ps.get('bed_text', '2D bed 0.20 × 0.35 m')}, "
+            "h0 = 0.10 m, 238 µm glass, 5 Hz, A = 4.5 mm, phi = 28.5°"
+            + (f", {ps['model_text']}" if ps.get("model_text") else "") + ", 1 rank per run. "
             + _operating_point_text(op)
             + (f" This is the **quick ladder** for a shared 2-core machine: "
                f"{ps['end_periods']:g}-period runs (a 20 mm bubble is "
@@ -768,7 +770,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     th_pt = theory_point(th)
     sel = select(data["runs"], ps, op)
     figs, freq = draw_figures(sel, th, th_pt, ps, figdir)
-    cmd = "bin/vibrobed-validate" + (" --quick" if prof == "quick" else "")
+    cmd = "bin/vibrobed-validate" + {"quick": " --quick", "full": ""}.get(prof, f" --profile {prof}")
 
     commit = runs_commit(sel.runs)
     L = section_header(prof, ps, op, mach, cmd, commit)
