@@ -91,3 +91,35 @@ def test_highest_r_at_the_end_of_the_sweep_is_no_peak():
             "frequencies": [4.0, 5.0, 6.0], "r2T": [0.455, 0.429, 0.431]}
     text = "\n".join(rep._statements([vib], None, None, freq, None, None, {}, 1.25))
     assert "end of the sweep" in text and "Fig. 3A" in text
+
+
+def _record(name, model, summ, U=1.37, A=4.5e-3, scenes=("ladder",)):
+    return {"name": name, "kind": "tfm", "model": model, "cell_mm": 2.0, "U_Umf": U,
+            "frequency": 5.0, "amplitude": A, "end_periods": 20.0, "scenes": list(scenes),
+            "overrides": {}, "done": True, "cpu_s": 100.0, "clock_s": 110.0, "sim_time_s": 4.0,
+            "summary": summ, "analysis_dir": "/nonexistent", "commit": ""}
+
+
+def test_a_one_mesh_profile_writes_its_bed_and_no_error_report(tmp_path, monkeypatch):
+    # the slab profile: one mesh, its own bed text; no ladder, so no error-against-run-time file
+    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
+                                                "values": {}, "wall_s": 0.0})
+    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
+          "spin_up_periods": 7.5, "bed_text": "thin-3D slab 0.20 m wide",
+          "model_text": "Guo–Boyce with delta = 0.03"}
+    runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)),
+            _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6, per_row=1.0)),
+            _record("SS", "SrivastavaSundaresan", summary(0.99, 0.99, db=None, per_frame=0.0)),
+            _record("GBfree", "GuoBoyce", summary(None, None, db=None, per_frame=0.0), A=0.0,
+                    scenes=("free",))]
+    data = {"profile": "slab", "profile_settings": ps,
+            "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
+                                "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25},
+            "runs": runs}
+    rep.write(data, tmp_path, tmp_path)
+    md = (tmp_path / "validation.md").read_text()
+    assert "thin-3D slab 0.20 m wide" in md and "2D bed" not in md
+    assert "Guo–Boyce with delta = 0.03" in md
+    assert "bin/vibrobed-validate --profile slab" in md
+    assert not (tmp_path / "error-vs-runtime.md").exists()
+    assert "**rows**" in md                               # the Guo-Boyce record meets the criterion

@@ -51,7 +51,8 @@ def test_ladder_has_three_resolutions_per_model(data):
     assert models == {"SchaefferAlphaMax", "SrivastavaSundaresan", "GuoBoyce"}
     for model in models:
         cells = {r["cell_mm"] for r in ladder if r["model"] == model}
-        assert len(cells) >= 3, (model, cells)
+        # the profile's whole ladder (three rungs for quick and full, one mesh for slab)
+        assert len(cells) >= len(data["profile_settings"]["cell_sizes"]), (model, cells)
 
 
 def test_metrics_are_physical(data):
@@ -125,7 +126,9 @@ def test_theory_reproduces_table1(data):
 
 def test_reports_and_figures_exist(data):
     md = (REPORT_DIR / "validation.md").read_text()
-    ev = (REPORT_DIR / "error-vs-runtime.md").read_text()
+    # a one-mesh profile has no error-against-run-time report
+    ladder = len(data["profile_settings"]["cell_sizes"]) >= 2
+    ev = (REPORT_DIR / "error-vs-runtime.md").read_text() if ladder else md
     for r in data["runs"]:
         assert r["name"] in md
     assert data["machine"]["commit"] in md and data["machine"]["commit"] in ev

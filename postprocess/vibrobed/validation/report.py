@@ -483,7 +483,7 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
         rel = _copy_snapshot(r, figdir)
         if rel:
             r["snapshot_figure"] = rel
-    if sel.ladder:
+    if sel.ladder and len(ps["cell_sizes"]) >= 2:
         fig_error(sel.ladder, th_pt, sel.dem, figdir / "error-vs-runtime.png")
         figs["error"] = "figures/error-vs-runtime.png"
     return figs, freq
@@ -789,13 +789,15 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     L += section_runs(sel.runs)
     (report_dir / "validation.md").write_text("\n".join(L) + "\n")
 
-    E = error_header(prof, ps, sel.u_main, mach, commit) + error_table(sel, th_pt, tv)
-    E += ["", f"![error vs run time]({figs.get('error', '')})", ""]
-    E += _recommendation(sel.ladder, ps)
-    enotes = notes_file("error", prof)
-    if enotes.is_file():
-        E += ["", "## Notes and figure description", "", enotes.read_text().strip()]
-    (report_dir / "error-vs-runtime.md").write_text("\n".join(E) + "\n")
+    # error against run time needs a mesh ladder; a one-mesh profile (slab) has none
+    if len(ps["cell_sizes"]) >= 2:
+        E = error_header(prof, ps, sel.u_main, mach, commit) + error_table(sel, th_pt, tv)
+        E += ["", f"![error vs run time]({figs.get('error', '')})", ""]
+        E += _recommendation(sel.ladder, ps)
+        enotes = notes_file("error", prof)
+        if enotes.is_file():
+            E += ["", "## Notes and figure description", "", enotes.read_text().strip()]
+        (report_dir / "error-vs-runtime.md").write_text("\n".join(E) + "\n")
 
     # JSON: everything a reader needs to check the tables
     slim = [{k: v for k, v in r.items() if k != "summary"} for r in sel.runs]
@@ -806,8 +808,10 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
            "theory": th, "theory_point": th_pt, "frequency_sweep": freq, "figures": figs,
            "command": cmd, "runs": slim}
     (report_dir / "validation.json").write_text(json.dumps(out, indent=1, default=str))
-    print(f"vibrobed-validate: wrote {report_dir / 'validation.md'}, "
-          f"{report_dir / 'error-vs-runtime.md'}, {report_dir / 'validation.json'}")
+    wrote = [report_dir / "validation.md", report_dir / "validation.json"]
+    if len(ps["cell_sizes"]) >= 2:
+        wrote.insert(1, report_dir / "error-vs-runtime.md")
+    print(f"vibrobed-validate: wrote {', '.join(str(w) for w in wrote)}")
 
 
 def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> list[str]:
