@@ -19,8 +19,9 @@ from vibrobed_cases.generator import case_files
 
 REPO = Path(__file__).resolve().parents[2]
 TUTORIALS = REPO / "tutorials" / "vibratedTwoPhaseEulerFoam"
-NAMES = ["vibratedBed2D", "freeBubbling2D"]
-PERIODS = 3          # shortened run: VIBROBED_END_PERIODS
+NAMES = ["vibratedBed2D", "freeBubbling2D", "latticeSlab"]
+# shortened runs (VIBROBED_END_PERIODS): the 62 500-cell slab for 2 periods (a few minutes)
+PERIODS = {"vibratedBed2D": 3, "freeBubbling2D": 3, "latticeSlab": 2}
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -56,6 +57,25 @@ def test_tutorials_are_the_advertised_scenes():
         assert vib.values[section] == free.values[section], section
 
 
+def test_lattice_slab_is_the_validation_slab_case_on_two_ranks():
+    # the tutorial that shows the two-fluid lattice is the Guo-Boyce run of the validation's
+    # slab profile (docs/reports/slab/validation.md), every parameter but the title and ranks
+    from vibrobed.validation import driver as drv
+    run = next(r for r in drv.expand(drv.SCENES, "slab", ["ladder"]) if r.model == "GuoBoyce")
+    base = REPO / drv.tomllib.loads(drv.SCENES.read_text())["base"]
+    ref = load(base, [f"{k}={drv.json.dumps(v)}" for k, v in run.overrides.items()])
+    tut = load(TUTORIALS / "latticeSlab" / "params.toml")
+    for section, values in tut.values.items():
+        for key, value in values.items():
+            if (section, key) in (("case", "title"), ("run", "ranks")):
+                continue
+            assert ref.values[section][key] == value, f"{section}.{key}"
+    assert tut.values["run"]["ranks"] == 2
+    assert tut.resolved["U"] == pytest.approx(1.37 * 0.05243, rel=1e-6)
+    assert tut.values["friction"]["coefficients"]["delta"] == 0.03
+    assert tut.resolved["cells"] == [100, 125, 5]
+
+
 @pytest.mark.foam
 @pytest.mark.mpi
 @pytest.mark.slow
@@ -64,7 +84,8 @@ def test_tutorial_runs_on_two_ranks(name, foam_case, run_foam, foam_env):
     case = foam_case(TUTORIALS / name)
     params = load(case / "params.toml")
     T = params.resolved["period"]
-    run_shortened(case, run_foam, "vibratedTwoPhaseEulerFoam", PERIODS, T)
+    periods = PERIODS[name]
+    run_shortened(case, run_foam, "vibratedTwoPhaseEulerFoam", periods, T)
 
     # frames of alpha.particles at k T/N, nothing else in them
     series = list((case / "postProcessing" / "vtkWrite").glob("*.series"))
@@ -72,7 +93,7 @@ def test_tutorial_runs_on_two_ranks(name, foam_case, run_foam, foam_env):
     frames = json.loads(series[0].read_text())["files"]
     n = params.values["time"]["frames_per_period"]
     got = np.array([f["time"] for f in frames])
-    want = np.arange(1, PERIODS * n + 1) * T / n
+    want = np.arange(1, periods * n + 1) * T / n
     assert got.shape == want.shape and np.allclose(got, want, rtol=0, atol=1e-9 * T)
     text = (case / "postProcessing" / "vtkWrite" / frames[-1]["name"]).read_text(errors="replace")
     assert "internal.vtu" in text
@@ -82,7 +103,7 @@ def test_tutorial_runs_on_two_ranks(name, foam_case, run_foam, foam_env):
     mass = bm["Ms"]
     assert mass[0] == pytest.approx(params.resolved["solids_mass"], rel=1e-3)
     assert np.max(np.abs(mass / mass[0] - 1)) < 1e-4
-    late = bm["Time"] > (PERIODS - 1) * T
+    late = bm["Time"] > (periods - 1) * T
     weight = params.resolved["solids_mass"] * 9.81 / (
         params.values["bed"]["width"] * params.values["bed"]["thickness"])
     assert np.mean(bm["dp"][late]) == pytest.approx(weight, rel=0.2)

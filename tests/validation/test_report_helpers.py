@@ -123,3 +123,22 @@ def test_a_one_mesh_profile_writes_its_bed_and_no_error_report(tmp_path, monkeyp
     assert "bin/vibrobed-validate --profile slab" in md
     assert not (tmp_path / "error-vs-runtime.md").exists()
     assert "**rows**" in md                               # the Guo-Boyce record meets the criterion
+
+
+def test_bubble_count_at_the_other_thresholds_is_stated_but_the_verdict_keeps_its_own():
+    # grey voids: 1.75 a row at gas fraction 0.8, 2.5 at 0.7; the contrast is a lattice's
+    summ = summary(0.80, 0.14, db=0.011, per_row=1.75)
+    summ["bubbles"]["gas_threshold"] = 0.8
+    summ["sensitivity"] = [{"gas_threshold": t, "D_b": {"mean": d},
+                            "bubbles_per_row": {"mean": n}}
+                           for t, d, n in ((0.7, 0.012, 2.47), (0.8, 0.011, 1.75),
+                                           (0.85, 0.008, 1.2))]
+    vib = _run("GuoBoyce", summ)
+    assert vib["verdict"] == "no rows"
+    text = "\n".join(rep._statements([vib], None, vib, None, None, None, {}, 1.25))
+    assert "1.8 bubbles per row (target ≥ 2) at gas fraction 0.8; 2.5 at 0.7, 1.2 at 0.85" in text
+    assert "(rows by the criterion at that threshold)" in text
+    # without the contrast the other count changes nothing
+    flat = _run("GuoBoyce", {**summ, "correlation": summary(0.5, 0.45)["correlation"]})
+    assert "rows by the criterion" not in "\n".join(
+        rep._statements([flat], None, flat, None, None, None, {}, 1.25))

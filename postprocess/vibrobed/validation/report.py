@@ -75,10 +75,12 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
             m[k + "_n"] = d.get("count")
     m["per_frame"] = b.get("bubbles_per_frame", {}).get("mean")
     m["sloshing"] = (summary.get("sloshing") or {}).get("detected")
-    for sens in summary.get("sensitivity", []) or []:       # D_b at the other thresholds
+    for sens in summary.get("sensitivity", []) or []:       # D_b, bubbles/row at other thresholds
         thr = sens.get("gas_threshold")
         if thr is not None:
             m[f"D_b_at_{thr:g}"] = (sens.get("D_b") or {}).get("mean")
+            m[f"per_row_at_{thr:g}"] = (sens.get("bubbles_per_row") or {}).get("mean")
+    m["threshold"] = b.get("gas_threshold")
     m["tracks"] = b.get("tracks")
     return m
 
@@ -545,9 +547,9 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
 def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
     L = ["## 1. Frictional models at the paper's Fig. 6 conditions", "",
          "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm | "
-         "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | verdict | "
-         "paper (Fig. 6) | wall s |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | "
+         "bubbles/row at 0.7 / 0.85 | verdict | paper (Fig. 6) | wall s |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sel.model_rows:
         m = r["m"]
         L.append(f"| {run_label(r)} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
@@ -556,10 +558,11 @@ def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
                  f"{_f(m['u_b'], 1, 2, m['u_b_sd'])} | {_f(m['lambda_H'], 1e3, 1)} | "
                  f"{_f(m['lambda_V'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
                  f"{_f(m['per_frame'], 1, 1)} | {_f(m.get('D_b_at_0.7'), 1e3, 1)} / "
-                 f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | **{r['verdict']}** | "
+                 f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | {_f(m.get('per_row_at_0.7'), 1, 1)} / "
+                 f"{_f(m.get('per_row_at_0.85'), 1, 1)} | **{r['verdict']}** | "
                  f"{PAPER_FIG6.get(r['model'], '')} | {_f(r['clock_s'], 1, 0)} |")
     L += ["| experiment, Table 1 row 2 | ≈0.6–0.8 | - | - | 20 ± 3 | 0.31 ± 0.04 | - | ≈62 | - | "
-          "- | - | rows | | |", ""]
+          "- | - | - | rows | | |", ""]
     if "models" in figs:
         L += [f"![models]({figs['models']})", ""]
     for r in sel.model_rows:
@@ -837,6 +840,18 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
                      + (")" if dr >= ROWS_DR else f", short by {ROWS_DR - dr:.2f})"))
         if m["per_row"] is not None:
             line += (f"; {m['per_row']:.1f} bubbles per row (target ≥ {ROWS_PER_ROW:g})")
+            # the count depends on the gas fraction that makes a bubble pixel: say where the
+            # other thresholds would put it (the verdict stays the run's own threshold's)
+            other = {t: m.get(f"per_row_at_{t:g}") for t in (0.7, 0.8, 0.85)
+                     if m.get("threshold") is None or abs(t - m["threshold"]) > 1e-9}
+            other = {t: v for t, v in other.items() if v is not None}
+            if other:
+                line += ((f" at gas fraction {m['threshold']:g}" if m.get("threshold") else "")
+                         + "; "
+                         + ", ".join(f"{v:.1f} at {t:g}" for t, v in other.items()))
+                if (dr is not None and dr >= ROWS_DR and m["per_row"] < ROWS_PER_ROW
+                        and any(v >= ROWS_PER_ROW for v in other.values())):
+                    line += " (rows by the criterion at that threshold)"
         if m["D_b"] is not None:
             lo, hi = (EXPERIMENT["D_b"] - EXPERIMENT["D_b_sd"], EXPERIMENT["D_b"] + EXPERIMENT["D_b_sd"])
             miss = max(lo - m["D_b"], m["D_b"] - hi, 0.0)
