@@ -17,7 +17,8 @@ import pytest
 from vibrobed import provenance
 
 REPO = Path(__file__).resolve().parents[2]
-GENERATED = ("validation.md", "error-vs-runtime.md", "stability.md", "stability-full.md")
+GENERATED = ("validation.md", "error-vs-runtime.md", "stability.md", "stability-full.md",
+             "slab/validation.md")
 
 
 def _git_available() -> bool:

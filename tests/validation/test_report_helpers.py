@@ -142,3 +142,13 @@ def test_bubble_count_at_the_other_thresholds_is_stated_but_the_verdict_keeps_it
     flat = _run("GuoBoyce", {**summ, "correlation": summary(0.5, 0.45)["correlation"]})
     assert "rows by the criterion" not in "\n".join(
         rep._statements([flat], None, flat, None, None, None, {}, 1.25))
+
+
+def test_a_free_bed_with_bands_and_no_bubbles_forms_no_ratio():
+    # voidage bands that repeat at no lag: r(2T) < 0, no bubble; the ratio is not formed
+    vib = _run("GuoBoyce", summary(0.80, 0.14, db=0.011, per_row=2.5))
+    free = _run("GuoBoyce", summary(-0.51, -0.18, db=None, per_frame=0.0), A=0.0)
+    text = "\n".join(rep._statements([vib], free, vib, None, None, None, {}, 1.25))
+    assert "the free bed's r(2T) is -0.510" in text and "forms no bubbles" in text
+    assert "ratio cannot be formed → does NOT match" in text
+    assert "vibrated/free r(2T) =" not in text

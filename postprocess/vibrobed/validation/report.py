@@ -648,11 +648,11 @@ def section_explicit(sel: Selection, figdir: Path) -> list[str]:
     return L + [""]
 
 
-def section_dem(dem: dict | None) -> list[str]:
+def section_dem(dem: dict | None, cmd: str = "bin/vibrobed-validate --quick") -> list[str]:
     L = ["## 4. CFD-DEM, reduced tutorial (tutorials/vibratedCfdDemFoam/vibratedBed2D)", ""]
     if not dem:
         return L + ["Not run in this report (scene `dem` not finished: it needs both cores for "
-                    "≈ 10 min; `bin/vibrobed-validate --quick --scenes dem` adds it).", ""]
+                    f"≈ 10 min; `{cmd} --scenes dem` adds it).", ""]
     m = dem["m"]
     L += ["40 × 80 × 4 mm slab, 3444 parcels (238 µm coarse-grained ×4), 5 Hz, A = 8 mm, "
           "U = 0.0895 m/s (1.39 × the Ergun Umf at voidage 0.42), 0.8 s, 2 ranks, generated "
@@ -781,7 +781,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     L += section_free(sel, figs)
     L += section_frequency(sel, freq, figs)
     L += section_explicit(sel, figdir)
-    L += section_dem(sel.dem)
+    L += section_dem(sel.dem, cmd)
     L += section_theory(th)
     L += ["## 6. Where the toolkit matches the paper and where it does not", ""]
     L += _statements(sel.model_rows, sel.free, sel.vib, freq, sel.dem, th_pt, tv, sel.u_ss)
@@ -875,6 +875,15 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
             S.append(f"- Fig. 4B gap: the free bed's r(2T) is undefined (it stays uniform: no "
                      f"bubbling to correlate; vibrated r(2T) = {_f(rv, 1, 3)}), so the ratio cannot be "
                      "formed → does NOT match (the paper's free bed bubbles chaotically).")
+        elif rv is not None:
+            # r <= 0: what the free bed does repeats at no lag of the (absent) vibration's clock
+            bubbling = (free["m"]["per_frame"] or 0.0) >= 0.5
+            S.append(f"- Fig. 4B gap: the free bed's r(2T) is {_f(rf, 1, 3)} (≤ 0"
+                     + ("" if bubbling else ", and it forms no bubbles: "
+                        f"{_f(free['m']['per_frame'], 1, 1)} a frame")
+                     + f"; vibrated r(2T) = {_f(rv, 1, 3)}), so the ratio cannot be formed → does "
+                     "NOT match (the paper's free bed bubbles chaotically, r(2T) about a tenth of "
+                     "the vibrated one).")
     if freq and freq["peak_frequency"] is not None:
         fs = [f for f, r in zip(freq["frequencies"], freq["r2T"]) if r is not None]
         edge = freq["peak_frequency"] in (min(fs), max(fs))     # no maximum inside the sweep
