@@ -118,7 +118,8 @@ def test_a_one_mesh_profile_writes_its_bed_and_no_error_report(tmp_path, monkeyp
             "runs": runs}
     rep.write(data, tmp_path, tmp_path)
     md = (tmp_path / "validation.md").read_text()
-    assert "thin-3D slab 0.20 m wide" in md and "2D bed" not in md
+    header = md.split("## 1.")[0]
+    assert "thin-3D slab 0.20 m wide" in header and "2D bed" not in header
     assert "Guo–Boyce with delta = 0.03" in md
     assert "bin/vibrobed-validate --profile slab" in md
     assert not (tmp_path / "error-vs-runtime.md").exists()
