@@ -80,6 +80,7 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
         if thr is not None:
             m[f"D_b_at_{thr:g}"] = (sens.get("D_b") or {}).get("mean")
             m[f"per_row_at_{thr:g}"] = (sens.get("bubbles_per_row") or {}).get("mean")
+            m.setdefault("per_row_by_threshold", {})[thr] = m[f"per_row_at_{thr:g}"]
     m["threshold"] = b.get("gas_threshold")
     m["tracks"] = b.get("tracks")
     return m
@@ -467,6 +468,11 @@ def _copy_snapshot(r: dict, figdir: Path) -> str | None:
     return f"figures/snapshots-{tag}.png"
 
 
+def has_mesh_ladder(ps: dict) -> bool:
+    """Error against run time needs a ladder of meshes; a one-mesh profile (slab) has none."""
+    return len(ps["cell_sizes"]) >= 2
+
+
 def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
                  figdir: Path) -> tuple[dict[str, str], dict | None]:
     """Every figure of both reports; the figures' relative paths and the frequency sweep."""
@@ -485,7 +491,7 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
         rel = _copy_snapshot(r, figdir)
         if rel:
             r["snapshot_figure"] = rel
-    if sel.ladder and len(ps["cell_sizes"]) >= 2:
+    if sel.ladder and has_mesh_ladder(ps):
         fig_error(sel.ladder, th_pt, sel.dem, figdir / "error-vs-runtime.png")
         figs["error"] = "figures/error-vs-runtime.png"
     return figs, freq
@@ -792,8 +798,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     L += section_runs(sel.runs)
     (report_dir / "validation.md").write_text("\n".join(L) + "\n")
 
-    # error against run time needs a mesh ladder; a one-mesh profile (slab) has none
-    if len(ps["cell_sizes"]) >= 2:
+    if has_mesh_ladder(ps):
         E = error_header(prof, ps, sel.u_main, mach, commit) + error_table(sel, th_pt, tv)
         E += ["", f"![error vs run time]({figs.get('error', '')})", ""]
         E += _recommendation(sel.ladder, ps)
@@ -812,7 +817,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
            "command": cmd, "runs": slim}
     (report_dir / "validation.json").write_text(json.dumps(out, indent=1, default=str))
     wrote = [report_dir / "validation.md", report_dir / "validation.json"]
-    if len(ps["cell_sizes"]) >= 2:
+    if has_mesh_ladder(ps):
         wrote.insert(1, report_dir / "error-vs-runtime.md")
     print(f"vibrobed-validate: wrote {', '.join(str(w) for w in wrote)}")
 
@@ -842,9 +847,9 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
             line += (f"; {m['per_row']:.1f} bubbles per row (target ≥ {ROWS_PER_ROW:g})")
             # the count depends on the gas fraction that makes a bubble pixel: say where the
             # other thresholds would put it (the verdict stays the run's own threshold's)
-            other = {t: m.get(f"per_row_at_{t:g}") for t in (0.7, 0.8, 0.85)
-                     if m.get("threshold") is None or abs(t - m["threshold"]) > 1e-9}
-            other = {t: v for t, v in other.items() if v is not None}
+            other = {t: v for t, v in sorted((m.get("per_row_by_threshold") or {}).items())
+                     if v is not None
+                     and (m.get("threshold") is None or abs(t - m["threshold"]) > 1e-9)}
             if other:
                 line += ((f" at gas fraction {m['threshold']:g}" if m.get("threshold") else "")
                          + "; "
