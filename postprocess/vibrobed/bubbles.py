@@ -16,9 +16,11 @@ Per frame
   layers a vibrated bed holds low down, where bubbles have not yet formed) are
   not bubbles; they are dropped and counted apart;
 - D_b = sqrt(4 A_b / pi) from the region area A_b, centroid (x, y);
-- rows: bubbles sorted by height, a new row where the height gap exceeds half
-  the median diameter; lambda_H = centre distance of horizontal neighbours in a
-  row, lambda_V = height difference of neighbouring rows.
+- rows: bubbles sorted by height, a new row where the height gap exceeds the
+  median diameter (bubbles whose vertical extents overlap share a row: the rows
+  of a real lattice are ragged, and a tighter gap splits them); lambda_H =
+  centre distance of horizontal neighbours in a row, lambda_V = height
+  difference of neighbouring rows.
 Across frames
 - tracking by nearest predicted position; a match is refused for a large jump,
   a large size change or a downward move; u_b = slope of a least-squares line
@@ -154,6 +156,13 @@ def detect_bubbles(frame: Frame, settings: DetectionSettings, keep_labels: bool 
 # Rows and spacings
 # --------------------------------------------------------------------------- #
 
+#: a new row where the height step to the next bubble exceeds this many median diameters: equal
+#: bubbles closer in height than one diameter overlap vertically and so sit in one row.  Half a
+#: diameter split the rows of a lattice whose bubbles scatter in height by half a diameter and
+#: read its lambda_V about a third low (tests/postprocess/test_bubbles.py)
+ROW_GAP_DIAMETERS = 1.0
+
+
 @dataclass(frozen=True)
 class RowSpacings:
     horizontal: np.ndarray  # lambda_H samples
@@ -162,12 +171,15 @@ class RowSpacings:
 
 
 def row_spacings(detections: Detections, row_gap: float | None = None) -> RowSpacings:
-    """Group one frame's bubbles into rows and measure neighbour distances."""
+    """Group one frame's bubbles into rows and measure neighbour distances.
+
+    ``row_gap``: the height step between consecutive bubbles (sorted by height) that starts a
+    new row; by default ROW_GAP_DIAMETERS median diameters."""
     empty = np.empty(0)
     if len(detections) == 0:
         return RowSpacings(empty, empty, empty)
     if row_gap is None:
-        row_gap = 0.5 * float(np.median(detections.diameter))
+        row_gap = ROW_GAP_DIAMETERS * float(np.median(detections.diameter))
     order = np.argsort(detections.y)
     heights, xs = detections.y[order], detections.x[order]
     row_of = np.concatenate([[0], np.cumsum(np.diff(heights) > row_gap)])

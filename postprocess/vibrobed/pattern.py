@@ -2,8 +2,9 @@
 
 The bubble rows of ``bubbles.row_spacings`` are groups of bubbles at nearly the
 same height.  Real rows are not level: when the bubbles of a row scatter in
-height by half a diameter or more, the grouping splits them, and lambda_V
-(the height step between neighbouring rows) and the count per row both fall.
+height by more than about half a diameter while the rows are only two or three
+diameters apart, the grouping splits or merges rows, and lambda_V (the height
+step between neighbouring rows) and the count per row are off.
 This measure needs no bubble and no row.  Per frame, the deviation of the field
 from its own mean over each pixel row (the bed's vertical profile, the layers
 and the heave are horizontal, so they go) is autocorrelated in two dimensions;

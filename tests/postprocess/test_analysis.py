@@ -27,9 +27,9 @@ SPIN_UP = 3 * BED.period  # after the transient
 
 
 def _source(centres_at=None, noise: float = 0.0, grid: PixelGrid = GRID, bed: HeavingBed = BED,
-            window_given: bool = False) -> FrameSource:
+            window_given: bool = False, diameter: float = 0.02) -> FrameSource:
     return FrameSource("synthetic", "synthetic heaving bed", grid, len(TIMES),
-                       lambda: heaving_frames(grid, bed, TIMES, centres_at, noise=noise), window_given)
+                       lambda: heaving_frames(grid, bed, TIMES, centres_at, diameter, noise=noise), window_given)
 
 
 def _analyse(source: FrameSource, tmp_path, mode: str = "auto", bubbles: bool = False, **extra) -> dict:
@@ -106,6 +106,31 @@ def test_lattice_spacings_from_the_pattern_in_a_heaving_bed_and_none_for_chaos(t
     assert chaotic["frames"] > 50 and chaotic["lambda_v"] is None and chaotic["lambda_h"] is None
     flat = _analyse(_source(), tmp_path / "flat", "bed")
     assert flat["pattern"]["frames"] == 0 and "pattern.png" not in flat["figures"]
+
+
+def _ragged(centres_at, scatter: float, seed: int = 11):
+    """``centres_at`` with every bubble moved up or down by up to ``scatter``, anew each frame."""
+    def moved(time: float, index: int) -> np.ndarray:
+        centres = centres_at(time, index).copy()
+        centres[:, 1] += np.random.default_rng([seed, index]).uniform(-scatter, scatter, len(centres))
+        return centres
+    return moved
+
+
+def test_ragged_rows_in_a_heaving_bed_keep_their_spacing_and_their_count(tmp_path):
+    # Bubbles 12 mm across, rows 36 mm apart: the slab's proportions.  Scattered in height by up
+    # to half a diameter, as the slab's rows are, the rows must still read as rows.
+    lattice = Lattice(rise_speed=0.18, lambda_h=0.05, diameter=0.012, y_start=0.02, bed_height=GRID.y1)
+    level = _analyse(_source(lattice_centres(GRID, lattice), diameter=lattice.diameter), tmp_path / "level", "bed",
+                     bubbles=True)["bubbles"]
+    ragged = _analyse(_source(_ragged(lattice_centres(GRID, lattice), 0.5 * lattice.diameter), diameter=lattice.diameter),
+                      tmp_path / "ragged", "bed", bubbles=True)["bubbles"]
+    print(f"level: lambda_V {level['lambda_V']['mean']}, per row {level['bubbles_per_row']['mean']}; "
+          f"ragged: lambda_V {ragged['lambda_V']['mean']}, per row {ragged['bubbles_per_row']['mean']}")
+    assert level["lambda_V"]["mean"] == pytest.approx(lattice.lambda_v, abs=GRID.pixel_size)
+    assert ragged["lambda_V"]["mean"] == pytest.approx(lattice.lambda_v, rel=0.1)
+    assert ragged["bubbles_per_row"]["mean"] == pytest.approx(level["bubbles_per_row"]["mean"], rel=0.1)
+    assert ragged["bubbles_per_row"]["mean"] > 2.0
 
 
 @pytest.mark.parametrize("mode", [1, 2])

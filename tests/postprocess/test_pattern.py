@@ -2,8 +2,8 @@
 
 The confounder the map exists for: the rows of a real lattice are not level.  Here every bubble
 is drawn up to 0.7 of a diameter above or below its row's height, independently in every frame;
-the height grouping of bubbles.row_spacings then splits rows and under-reads lambda_V, the map
-does not.
+the map reads the spacings as if the rows were level, and so does the height grouping of
+bubbles.row_spacings with its one-diameter step (a half-diameter step would split the rows).
 
 License: GPL-3.0-or-later
 """
@@ -53,14 +53,17 @@ def test_triangular_lattice_spacings_whatever_the_height_scatter_of_its_rows(sca
     assert spacing.row_peak > 0.25
 
 
-def test_the_row_grouping_splits_scattered_rows_where_the_map_does_not():
-    # The same frames through the bubble detection: rows split, lambda_V under-read by more than
-    # a quarter (this is why the map is reported beside it).
-    steps = []
+def test_the_row_grouping_reads_ragged_rows_as_the_map_does_and_a_half_diameter_step_would_not():
+    # The same frames through the bubble detection.  The default step (one diameter) keeps each
+    # ragged row whole; half a diameter cuts the rows and under-reads lambda_V by over a quarter.
+    default, half = [], []
     for frame in _frames(0.012):
         if frame.time >= SPIN_UP:
-            steps.append(row_spacings(detect_bubbles(frame, DetectionSettings())).vertical)
-    assert np.mean(np.concatenate(steps)) < 0.75 * LATTICE.lambda_v
+            found = detect_bubbles(frame, DetectionSettings())
+            default.append(row_spacings(found).vertical)
+            half.append(row_spacings(found, 0.5 * float(np.median(found.diameter))).vertical)
+    assert np.mean(np.concatenate(default)) == pytest.approx(LATTICE.lambda_v, rel=0.1)
+    assert np.mean(np.concatenate(half)) < 0.75 * LATTICE.lambda_v
 
 
 def test_aligned_rows_have_no_lateral_shift():

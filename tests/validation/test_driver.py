@@ -110,3 +110,31 @@ def test_unknown_profile_stops_with_the_profiles_it_has(capsys, tmp_path):
     assert rc == 2
     err = capsys.readouterr().err
     assert "nosuch" in err and "quick" in err and "slab" in err
+
+
+def test_reuse_takes_only_the_same_cases_unfinished_here(tmp_path):
+    runs = drv.expand(drv.SCENES, "slab", ["ladder", "free"])
+    records = [drv.collect(r, tmp_path) for r in runs]          # no case here: none finished
+    gb, free = records[0], next(r for r in records if r["name"].endswith("A0_T20"))
+    earlier = {"runs": [dict(gb, done=True, m={"r2T": 0.8}, commit="ab" * 20, analysis_dir="/x"),
+                        dict(free, key="0" * 16, done=True, m={"r2T": -0.5})]}   # other settings
+    path = tmp_path / "validation.json"
+    path.write_text(json.dumps(earlier))
+    out = drv.reuse_records(records, path)
+    assert out[0]["reused_from"].endswith("validation.json") and out[0]["m"] == {"r2T": 0.8}
+    assert out[0]["summary"] is None and "analysis_dir" not in out[0]
+    assert [r["name"] for r in out] == [r["name"] for r in records]
+    assert not any("reused_from" in r for r in out[1:])        # the free run's key differs
+    finished = dict(gb, done=True)                              # a run finished here wins
+    assert "reused_from" not in drv.reuse_records([finished], path)[0]
+
+
+def test_reuse_of_a_file_that_is_no_report_stops_with_its_name(tmp_path):
+    bad = tmp_path / "runs.txt"
+    bad.write_text("not json")
+    try:
+        drv.reuse_records([], bad)
+    except SystemExit as stop:
+        assert "runs.txt" in str(stop) and "validation.json" in str(stop)
+    else:
+        raise AssertionError("no stop")

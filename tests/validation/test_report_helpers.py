@@ -153,3 +153,31 @@ def test_a_free_bed_with_bands_and_no_bubbles_forms_no_ratio():
     assert "the free bed's r(2T) is -0.510" in text and "forms no bubbles" in text
     assert "ratio cannot be formed → does NOT match" in text
     assert "vibrated/free r(2T) =" not in text
+
+
+def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_path, monkeypatch):
+    # rewritten from an earlier report: no summary, no case; its own analysis and figure stay
+    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
+                                                "values": {}, "wall_s": 0.0})
+    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
+          "spin_up_periods": 7.5}
+    (tmp_path / "figures").mkdir()
+    (tmp_path / "figures" / "snapshots-SC.png").write_bytes(b"png")
+    earlier = _record("SC", "SchaefferAlphaMax", None)
+    earlier.pop("analysis_dir")
+    earlier.update(m=rep.metrics(summary(0.44, 0.59, per_row=2.2)), commit="bdcb86f" + "0" * 33,
+                   reused_from="docs/reports/slab/validation.json",
+                   snapshot_figure="figures/snapshots-SC.png")
+    runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), earlier]
+    data = {"profile": "slab", "profile_settings": ps,
+            "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
+                                "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25},
+            "runs": runs}
+    rep.write(data, tmp_path, tmp_path)
+    md = (tmp_path / "validation.md").read_text()
+    row = next(line for line in md.splitlines() if line.startswith("| SchaefferAlphaMax"))
+    assert "†" in row and "0.440" in row and "**no rows**" in row
+    assert "taken from docs/reports/slab/validation.json" in md and "commit bdcb86f" in md
+    assert "![snap](figures/snapshots-SC.png)" in md
+    gb = next(line for line in md.splitlines() if line.startswith("| GuoBoyce"))
+    assert "†" not in gb

@@ -307,6 +307,31 @@ def collect(run: Run, runs_dir: Path) -> dict:
     return rec
 
 
+def reuse_records(records: list[dict], earlier: Path) -> list[dict]:
+    """Records of runs not finished here, taken from an earlier report's validation.json.
+
+    A run is matched by its key (kind and overrides), so a record is reused only for the very
+    case it was measured on; its metrics are the earlier analysis's (``m``), and it says where it
+    came from (``reused_from``) and at which commit it ran (``commit``)."""
+    try:
+        old = json.loads(Path(earlier).read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise SystemExit(f"vibrobed-validate: --reuse {earlier}: cannot read it as a report's "
+                         f"validation.json ({err})")
+    by_key = {r.get("key"): r for r in old.get("runs", []) if r.get("done") and r.get("m")}
+    where = os.path.relpath(Path(earlier).resolve(), REPO)
+    out = []
+    for rec in records:
+        prior = by_key.get(rec["key"])
+        if rec["done"] or prior is None:
+            out.append(rec)
+            continue
+        kept = dict(prior, summary=None, reused_from=where, scenes=rec["scenes"])
+        kept.pop("analysis_dir", None)       # its case is not on this machine
+        out.append(kept)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="vibrobed-validate",
@@ -332,6 +357,12 @@ def main(argv: list[str] | None = None) -> int:
                          "docs/reports)")
     ap.add_argument("--list", action="store_true", help="list the runs and their state, run none")
     ap.add_argument("--no-run", action="store_true", help="only (re)write the report")
+    ap.add_argument("--reuse", type=Path, default=None, metavar="VALIDATION_JSON",
+                    help="for runs not finished here, take the record of the same run (same "
+                         "case settings) from an earlier report's validation.json: the report "
+                         "can then be rewritten after rerunning only some runs on a machine "
+                         "that lacks the others' cases; those rows are marked with the commit "
+                         "they ran at")
     ap.add_argument("--no-report", action="store_true", help="run, but do not write the report")
     ap.add_argument("--no-tests", action="store_true",
                     help="do not run the report's validation tests afterwards")
@@ -396,6 +427,10 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 segment.append(r)
     records = [collect(r, runs_dir) for r in runs]
+    if args.reuse:
+        records = reuse_records(records, args.reuse)
+        say(f"vibrobed-validate: {sum('reused_from' in r for r in records)} records reused from "
+            f"{args.reuse}")
     out = {"profile": profile, "profile_settings": spec["profile"][profile],
            "operating_point": operating_point(spec, profile),
            "scenes": args.scenes, "runs_dir": str(runs_dir), "runs": records}

@@ -215,7 +215,26 @@ def run_label(r: dict) -> str:
         else f" ({r['application']})"
     if r.get("amplitude") == 0.0 and r.get("kind") == "tfm":
         extra += " no vibration"
-    return f"{r['model']} {r['cell_mm']:g} mm U/Umf {r['U_Umf']:g}{extra}"
+    return f"{r['model']} {r['cell_mm']:g} mm U/Umf {r['U_Umf']:g}{extra}{reused_mark(r)}"
+
+
+#: marks a run whose record comes from an earlier report (``vibrobed-validate --reuse``)
+REUSED_MARK = " †"
+
+
+def reused_mark(r: dict) -> str:
+    return REUSED_MARK if r.get("reused_from") else ""
+
+
+def reused_note(runs: list[dict]) -> list[str]:
+    """The line that says which rows were not rerun for this report, and where they come from."""
+    old = [r for r in runs if r.get("reused_from")]
+    if not old:
+        return []
+    commits = sorted({(r.get("commit") or "unknown")[:7] for r in old})
+    return [f"†: not rerun for this report; the record of the same case (same settings) is taken "
+            f"from {old[0]['reused_from']} (`--reuse`), as run and analysed at commit "
+            f"{', '.join(commits)}, with that commit's analysis.", ""]
 
 
 # ----------------------------------------------------------------------------- figures
@@ -394,7 +413,10 @@ class Selection:
 def _score(runs: list[dict]) -> None:
     """Metrics, verdict and error against the experiment of every run (in place)."""
     for r in runs:
-        r["m"] = metrics(r.get("summary"))
+        if r.get("reused_from") and r.get("m"):
+            r["m"] = dict(r["m"])                # the earlier report's own analysis
+        else:
+            r["m"] = metrics(r.get("summary"))
         r["verdict"] = verdict(r["m"])
         r["err_exp"], r["err_exp_parts"] = error_vs(r["m"], EXPERIMENT)
         r["sim_per_clock"] = (r["clock_s"] / r["sim_time_s"]
@@ -459,7 +481,11 @@ def theory_point(th: dict) -> dict | None:
 
 
 def _copy_snapshot(r: dict, figdir: Path) -> str | None:
-    """Copy a run's analysis snapshots.png into the report's figures; its relative path."""
+    """Copy a run's analysis snapshots.png into the report's figures; its relative path (for a
+    reused record, its earlier figure if the report folder still holds it)."""
+    if "analysis_dir" not in r:
+        earlier = r.get("snapshot_figure")
+        return earlier if earlier and (figdir.parent / earlier).is_file() else None
     snap = Path(r["analysis_dir"]) / "snapshots.png"
     if not snap.is_file():
         return None
@@ -569,6 +595,7 @@ def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
                  f"{PAPER_FIG6.get(r['model'], '')} | {_f(r['clock_s'], 1, 0)} |")
     L += ["| experiment, Table 1 row 2 | ≈0.6–0.8 | - | - | 20 ± 3 | 0.31 ± 0.04 | - | ≈62 | - | "
           "- | - | - | rows | | |", ""]
+    L += reused_note(sel.model_rows)
     if "models" in figs:
         L += [f"![models]({figs['models']})", ""]
     for r in sel.model_rows:
@@ -591,6 +618,7 @@ def section_free(sel: Selection, figs: dict[str, str]) -> list[str]:
               f"vibrated **{vb['verdict']}**.", ""]
     if not sel.pairs:
         return L + ["(free-bubbling or vibrated run missing)", ""]
+    L += reused_note([x for pair in sel.pairs for x in pair])
     L += [f"![fig4b]({figs['fig4b']})", ""]
     if sel.free.get("snapshot_figure"):
         L += [f"Snapshots, free bubbling {sel.free['cell_mm']:g} mm: "
@@ -605,7 +633,7 @@ def section_frequency(sel: Selection, freq: dict | None, figs: dict[str, str]) -
     L += ["| f Hz | periods | r(2T) | r(T) | r(2T)−r(T) | verdict | D_b mm | bubbles/frame | "
           "wall s |", "|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(sel.freq_runs, key=lambda r: (-r["cell_mm"], r["frequency"])):
-        L.append(f"| {r['frequency']:g} ({r['cell_mm']:g} mm) | {r['end_periods']:g} | "
+        L.append(f"| {r['frequency']:g} ({r['cell_mm']:g} mm){reused_mark(r)} | {r['end_periods']:g} | "
                  f"{_f(r['m']['r2T'], 1, 3, sd=r['m']['r2T_sd'])} | "
                  f"{_f(r['m']['r1T'], 1, 3)} | {_f(_dr(r['m']), 1, 3)} | "
                  f"{r['verdict']} | {_f(r['m']['D_b'], 1e3, 1)} | "
@@ -618,6 +646,7 @@ def section_frequency(sel: Selection, freq: dict | None, figs: dict[str, str]) -
           f"on a {len(freq['frequencies'])}-point grid; paper optimum 5 Hz; analytical f_r* "
           f"(Eq. 1, h0 = 0.1 m) = {_f(freq['f_r_star_bed'])} Hz, f_r,c* (Eq. 2, h_1,c = 44 mm) "
           f"= {_f(freq['f_rc_star'])} Hz.", ""]
+    L += reused_note(sel.freq_runs)
     if "frequency" in figs:
         L += [f"![frequency]({figs['frequency']})", ""]
     return L
@@ -702,8 +731,14 @@ def section_runs(runs: list[dict]) -> list[str]:
                  f"{_f(r.get('sim_time_s'), 1, 2)} | {_f(r.get('clock_s'), 1, 0)} | "
                  f"{_f(r.get('cpu_s'), 1, 0)} | {_f(r.get('sim_per_clock'), 1, 0)} | "
                  f"{r.get('finished') or '-'} | {r.get('solver_build') or '-'} | "
-                 f"{'yes' if r['done'] else 'no'} |")
+                 f"{_done_text(r)} |")
     return L
+
+
+def _done_text(r: dict) -> str:
+    if r.get("reused_from"):
+        return f"yes (earlier record, commit {(r.get('commit') or 'unknown')[:7]})"
+    return "yes" if r["done"] else "no"
 
 
 def notes_file(kind: str, profile: str) -> Path:
