@@ -181,3 +181,14 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     assert "![snap](figures/snapshots-SC.png)" in md
     gb = next(line for line in md.splitlines() if line.startswith("| GuoBoyce"))
     assert "†" not in gb
+
+
+def test_lambda_v_of_the_map_stands_beside_that_of_the_rows():
+    summ = summary(0.8, 0.2, per_row=3.0)
+    summ["bubbles"]["lambda_V"] = {"mean": 0.036, "sd": 0.01, "count": 100}
+    summ["pattern"] = {"lambda_v": 0.041, "row_shift": 0.5}
+    vib = _run("GuoBoyce", summ)
+    assert vib["m"]["lambda_V_map"] == 0.041
+    text = "\n".join(rep._statements([vib], None, vib, None, None, None, {}, 1.25))
+    assert "λ_V = 36.0 mm (-42 % of 62 mm" in text and "nearest row: 41 mm" in text
+    assert rep.metrics(summary(0.8, 0.2))["lambda_V_map"] is None     # no map: no number

@@ -83,6 +83,8 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
             m.setdefault("per_row_by_threshold", {})[thr] = m[f"per_row_at_{thr:g}"]
     m["threshold"] = b.get("gas_threshold")
     m["tracks"] = b.get("tracks")
+    # the same spacing read off the mean autocorrelation map, which needs no row grouping
+    m["lambda_V_map"] = (summary.get("pattern") or {}).get("lambda_v")
     return m
 
 
@@ -578,7 +580,7 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
 
 def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
     L = ["## 1. Frictional models at the paper's Fig. 6 conditions", "",
-         "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm | "
+         "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm (map) | "
          "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | "
          "bubbles/row at 0.7 / 0.85 | verdict | paper (Fig. 6) | wall s |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -588,7 +590,8 @@ def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
                  f"{_f(m['r1T'], 1, 3, sd=m['r1T_sd'])} | {_f(_dr(m), 1, 3)} | "
                  f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} (n={m['D_b_n'] or 0}) | "
                  f"{_f(m['u_b'], 1, 2, m['u_b_sd'])} | {_f(m['lambda_H'], 1e3, 1)} | "
-                 f"{_f(m['lambda_V'], 1e3, 1)} | {_f(m['per_row'], 1, 1)} | "
+                 f"{_f(m['lambda_V'], 1e3, 1)} ({_f(m.get('lambda_V_map'), 1e3, 0)}) | "
+                 f"{_f(m['per_row'], 1, 1)} | "
                  f"{_f(m['per_frame'], 1, 1)} | {_f(m.get('D_b_at_0.7'), 1e3, 1)} / "
                  f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | {_f(m.get('per_row_at_0.7'), 1, 1)} / "
                  f"{_f(m.get('per_row_at_0.85'), 1, 1)} | **{r['verdict']}** | "
@@ -902,7 +905,9 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
         if m["lambda_V"] is not None:
             dl = (m["lambda_V"] - EXPERIMENT["lambda_V"]) / EXPERIMENT["lambda_V"] * 100
             line += (f"; λ_V = {_f(m['lambda_V'], 1e3, 1)} mm ({dl:+.0f} % of 62 mm, target "
-                     f"within ±{LAMBDA_V_TOL * 100:.0f} %)")
+                     f"within ±{LAMBDA_V_TOL * 100:.0f} %"
+                     + (f"; the autocorrelation map's nearest row: {m['lambda_V_map'] * 1e3:.0f} mm)"
+                        if m.get("lambda_V_map") else ")"))
         S.append(line + ".")
     if free and vib:
         rf, rv = free["m"]["r2T"], vib["m"]["r2T"]
