@@ -192,3 +192,26 @@ def test_lambda_v_of_the_map_stands_beside_that_of_the_rows():
     text = "\n".join(rep._statements([vib], None, vib, None, None, None, {}, 1.25))
     assert "λ_V = 36.0 mm (-42 % of 62 mm" in text and "nearest row: 41 mm" in text
     assert rep.metrics(summary(0.8, 0.2))["lambda_V_map"] is None     # no map: no number
+
+
+def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(tmp_path, monkeypatch):
+    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
+                                                "values": {}, "wall_s": 0.0})
+    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
+          "spin_up_periods": 7.5, "frequency_cell": 2.0}
+    high = _record("GB16", "GuoBoyce", summary(0.7, 0.3, db=0.016, per_row=2.5), U=1.6,
+                   scenes=("flow",))
+    low = dict(_record("GB12", "GuoBoyce", None, U=1.2, scenes=("flow",)), done=False)
+    runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), high, low]
+    data = {"profile": "slab", "profile_settings": ps,
+            "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
+                                "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25},
+            "runs": runs}
+    rep.write(data, tmp_path, tmp_path)
+    md = (tmp_path / "validation.md").read_text()
+    section = md.split("## 3a. Gas-flow window")[1].split("\n## ")[0]
+    rows = [line for line in section.splitlines() if line.startswith("| 1.")]
+    assert [row.split("|")[1].strip() for row in rows] == ["1.37", "1.6"]
+    assert "16.0" in rows[1] and "**rows**" in rows[1]
+    assert "Not finished for this report: U/Umf 1.2 (`GB12`)" in section
+    assert rep.section_flow(rep.select(runs[:1], ps, data["operating_point"])) == []

@@ -32,7 +32,7 @@ REPO = repo_root()
 SCENES = Path(__file__).resolve().parent / "scenes.toml"
 REPORT_TESTS = REPO / "tests" / "validation" / "test_validation_report.py"
 DONE = ".vibrobed-validate-done"
-ALL_SCENES = ("ladder", "ss125", "free", "frequency", "fine", "explicit", "dem", "theory")
+ALL_SCENES = ("ladder", "ss125", "free", "frequency", "flow", "fine", "explicit", "dem", "theory")
 _print_lock = threading.Lock()
 
 
@@ -136,7 +136,7 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
         points: list[dict[str, object]] = [{}]
         for k, vals in vary.items():
             if isinstance(vals, str) and vals.startswith("profile:"):
-                vals = prof[vals.split(":", 1)[1]]
+                vals = prof.get(vals.split(":", 1)[1], [])     # not in this profile: no runs
             points = [dict(p, **{k: v}) for p in points for v in vals]
         periods = scene.get("end_periods", prof["end_periods"])
         if isinstance(periods, str) and periods.startswith("profile:"):
@@ -174,7 +174,7 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
             return 0
         return 1 if r.cell_mm > coarsest_extra else 3
 
-    rank = {"ladder": 0, "fine": 0, "free": 1, "frequency": 2, "ss125": 3}
+    rank = {"ladder": 0, "fine": 0, "free": 1, "frequency": 2, "ss125": 3, "flow": 4}
     order = sorted(runs.values(), key=lambda r: (prio(r), -r.cell_mm,
                                                  min(rank.get(s, 4) for s in r.scenes), r.name))
     return order

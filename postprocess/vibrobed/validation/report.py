@@ -655,6 +655,36 @@ def section_frequency(sel: Selection, freq: dict | None, figs: dict[str, str]) -
     return L
 
 
+def section_flow(sel: Selection) -> list[str]:
+    """The gas-flow window: the Guo-Boyce bed at the scene's U/Umf points and at the main one."""
+    points = [r for r in sel.runs if "flow" in r["scenes"]]
+    if not points:
+        return []
+    cell = points[0]["cell_mm"]
+    rows = [r for r in points if r["done"]]
+    main = sel.find("GuoBoyce", cell)
+    if main is not None and main not in rows:
+        rows.append(main)
+    L = [f"## 3a. Gas-flow window (Guo–Boyce, {cell:g} mm, 5 Hz, 4.5 mm)", "",
+         "| U/Umf | r(2T) | r(T) | r(2T)−r(T) | verdict | D_b mm | u_b m/s | λ_H mm | "
+         "λ_V mm (map) | bubbles/row | bubbles/frame | wall s |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: r["U_Umf"]):
+        m = r["m"]
+        L.append(f"| {r['U_Umf']:g}{reused_mark(r)} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
+                 f"{_f(m['r1T'], 1, 3)} | {_f(_dr(m), 1, 3)} | **{r['verdict']}** | "
+                 f"{_f(m['D_b'], 1e3, 1)} | {_f(m['u_b'])} | {_f(m['lambda_H'], 1e3, 1)} | "
+                 f"{_f(m['lambda_V'], 1e3, 1)} ({_f(m.get('lambda_V_map'), 1e3, 0)}) | "
+                 f"{_f(m['per_row'], 1, 1)} | {_f(m['per_frame'], 1, 1)} | "
+                 f"{_f(r.get('clock_s'), 1, 0)} |")
+    L.append("")
+    missing = sorted((r for r in points if not r["done"]), key=lambda r: r["U_Umf"])
+    if missing:
+        L += ["Not finished for this report: " + ", ".join(
+            f"U/Umf {r['U_Umf']:g} (`{r['name']}`)" for r in missing) + ".", ""]
+    return L + reused_note(rows)
+
+
 def _explicit_row(label: str, x: dict) -> str:
     if not x["done"]:
         return (f"| {run_label(x)} | {label} | stopped at t = "
@@ -824,6 +854,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     L += section_models(sel, figs)
     L += section_free(sel, figs)
     L += section_frequency(sel, freq, figs)
+    L += section_flow(sel)
     L += section_explicit(sel, figdir)
     L += section_dem(sel.dem, cmd)
     L += section_theory(th)
