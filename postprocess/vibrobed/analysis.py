@@ -17,7 +17,8 @@ Used by ``vibrobed analyse`` (everything), ``correlate`` and ``bubbles``.
    the mean spatial autocorrelation map (:mod:`vibrobed.pattern`), whose peaks
    give the lattice's spacings without grouping bubbles into rows, and the
    packing at the base, where the next row forms, against the bubbles above
-   it (:mod:`vibrobed.rowbirth`).
+   it (:mod:`vibrobed.rowbirth`), and the emulsion's packing and the bubble
+   fraction (:mod:`vibrobed.gasbudget`, for ``vibrobed gas-budget``).
 
 Memory grows with the run length only by a few numbers per frame: the
 correlator keeps the frames within the largest lag, the bubble statistics keep
@@ -43,6 +44,7 @@ from .correlation import DEFAULT_VARIANCE_FLOOR, PeriodicCorrelator, pearson_r
 from .errors import VibrobedError
 from .frames import (ROW_BAND, SLOSHING_MODES, BedWindowSettings, Frame, PixelGrid, Window, bed_surface_height,
                      bed_window, lateral_profile, row_band, surface_mode_amplitudes)
+from .gasbudget import PhaseFractions
 from .pattern import PatternAutocorrelation
 from .report import SUMMARY_NAME, write_csv, write_json
 from .rowbirth import RowBirth, RowBirthSettings
@@ -283,6 +285,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                              None if period is None else 0.5 * period, settings.spin_up)
     profiles: list[Frame] = []  # lateral profiles of the upper bed (lateral_rows_summary)
     pattern = PatternAutocorrelation(settings.spin_up)
+    phases = PhaseFractions(settings.spin_up, settings.thresholds[0])
     birth = RowBirth(RowBirthSettings(period, settings.spin_up)) if period else None
     frames_read = 0
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
@@ -302,6 +305,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
             frames_read += 1
             frame = full if window.is_whole else full.cropped(window)
             pattern.push(frame)
+            phases.push(frame)
             if birth is not None:
                 birth.push(frame)
             if correlator is not None:
@@ -358,6 +362,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                                  f"{name} ({window.mode} window)".strip())
         summary["figures"].append("correlation.png")
     summary["pattern"] = pattern.spacing().as_dict()
+    summary["phases"] = phases.summary()
     if birth is not None and birth.grid is not None and birth.grid.ny >= 2:
         summary["row_birth"] = birth.summary()
         plots.row_birth(summary["row_birth"], output / "row_birth.png", f"{name} ({window.mode} window)".strip())

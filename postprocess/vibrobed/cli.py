@@ -569,8 +569,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(handler=cmd_report)
 
-    from . import design, homogeneous, mechanism, structuremap  # sub-commands with their own parser and handler
+    from . import design, gasbudget, homogeneous, mechanism, structuremap  # sub-commands with their own parser
     design.add_parser(sub)
+    gasbudget.add_parser(sub)
     mechanism.add_parser(sub)
     structuremap.add_parser(sub)
     homogeneous.add_parser(sub)

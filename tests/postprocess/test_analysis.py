@@ -133,6 +133,17 @@ def test_ragged_rows_in_a_heaving_bed_keep_their_spacing_and_their_count(tmp_pat
     assert ragged["bubbles_per_row"]["mean"] > 2.0
 
 
+def test_phases_in_the_bed_window_exclude_the_freeboard_and_see_the_bubbles(tmp_path):
+    # the bed is at 0.6 everywhere outside its bubbles; the freeboard above the heaving surface
+    # would read as bubble if the window let it in
+    lattice = Lattice(bed_height=GRID.y1)
+    phases = _analyse(_source(lattice_centres(GRID, lattice)), tmp_path, "bed")["phases"]
+    assert phases["emulsion_alpha"]["mean"] == pytest.approx(0.6, abs=1e-6)
+    assert 0.02 < phases["bubble_fraction"]["mean"] < 0.2
+    flat = _analyse(_source(), tmp_path / "flat", "bed")["phases"]
+    assert flat["bubble_fraction"]["mean"] == 0.0 and flat["emulsion_alpha"]["count"] > 50
+
+
 @pytest.mark.parametrize("mode", [1, 2])
 def test_a_sloshing_surface_is_flagged(tmp_path, mode):
     # The surface sloshes at f/2 with a gas pocket under its lowest point: the bed window then
