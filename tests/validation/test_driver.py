@@ -138,3 +138,25 @@ def test_reuse_of_a_file_that_is_no_report_stops_with_its_name(tmp_path):
         assert "runs.txt" in str(stop) and "validation.json" in str(stop)
     else:
         raise AssertionError("no stop")
+
+
+def test_gas_budget_of_a_run_needs_the_packing_at_u_mf_and_the_phases(tmp_path):
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "params.toml").write_text(
+        "[particles]\nd_p = 0.000238\nrho_p = 2500.0\n[gas]\nrho_g = 1.2\nmu_g = 1.8e-05\n")
+    (case / "vibrobed-case.json").write_text(json.dumps({"resolved": {"U": 0.0718, "Umf": 0.05243}}))
+    summary = {"phases": {"emulsion_alpha": {"mean": 0.606}, "bubble_fraction": {"mean": 0.03}},
+               "bubbles": {"u_b": {"mean": 0.3}}}
+    budget = drv.run_gas_budget(case, summary, 0.606)
+    assert abs(budget["bubble_share"] - 1.0) < 1e-9 and abs(budget["visible_bubble_flow"] - 0.009) < 1e-12
+    assert drv.run_gas_budget(case, summary, None) is None              # no packing at U_mf given
+    assert drv.run_gas_budget(case, {"bubbles": {}}, 0.606) is None     # an analysis without phases
+    (case / "vibrobed-case.json").write_text(json.dumps({"resolved": {"U": 0.05, "Umf": 0.05243}}))
+    assert "not above U_mf" in drv.run_gas_budget(case, summary, 0.606)["error"]
+
+
+def test_the_slab_profile_gives_the_packing_at_its_u_mf():
+    spec = drv.tomllib.loads(drv.SCENES.read_text())
+    assert drv.operating_point(spec, "slab")["alpha_mf"] == 0.606
+    assert "alpha_mf" not in drv.operating_point(spec, "quick")

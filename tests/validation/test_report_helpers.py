@@ -215,3 +215,24 @@ def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(t
     assert "16.0" in rows[1] and "**rows**" in rows[1]
     assert "Not finished for this report: U/Umf 1.2 (`GB12`)" in section
     assert rep.section_flow(rep.select(runs[:1], ps, data["operating_point"])) == []
+
+
+def test_the_gas_budget_table_shows_the_runs_that_have_one(tmp_path, monkeypatch):
+    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
+                                                "values": {}, "wall_s": 0.0})
+    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
+          "spin_up_periods": 7.5}
+    gb = _record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2))
+    gb.update(resolved={"Umf": 0.05}, gas_budget={"emulsion_alpha": 0.5912, "emulsion_flow": 0.06,
+                                                  "bubble_share": 0.45, "bubble_fraction": 0.021,
+                                                  "visible_share": 0.3})
+    op = {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05, "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25,
+          "alpha_mf": 0.606}
+    rep.write({"profile": "slab", "profile_settings": ps, "operating_point": op,
+               "runs": [gb, _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6))]}, tmp_path, tmp_path)
+    md = (tmp_path / "validation.md").read_text()
+    section = md.split("### Where the gas goes")[1].split("\n## ")[0]
+    assert "packing at U_mf 0.606" in section
+    rows = [line for line in section.splitlines() if line.startswith("| ") and "---" not in line][1:]
+    assert len(rows) == 1 and rows[0].startswith("| GuoBoyce")
+    assert "| 0.5912 | 1.20 | 0.45 | 0.021 | 0.30 |" in rows[0]

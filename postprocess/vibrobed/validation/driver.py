@@ -24,6 +24,8 @@ import tomllib
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 
+from .. import gasbudget
+from ..errors import VibrobedError
 from ..foamenv import repo_root
 from ..provenance import head_commit
 from . import report
@@ -272,8 +274,9 @@ def execute(run: Run, runs_dir: Path, scenes_file: Path, nice: int) -> dict:
     return rec
 
 
-def collect(run: Run, runs_dir: Path) -> dict:
-    """The record of one run for runs.json (reads files only)."""
+def collect(run: Run, runs_dir: Path, alpha_mf: float | None = None) -> dict:
+    """The record of one run for runs.json (reads files only); with the packing at U_mf, the
+    gas budget of a two-fluid run whose analysis has the emulsion's packing."""
     case = runs_dir / run.name
     rec = asdict(run)
     rec["case"] = str(case)
@@ -304,7 +307,21 @@ def collect(run: Run, runs_dir: Path) -> dict:
     summ = case / "analysis" / "summary.json"
     rec["summary"] = json.loads(summ.read_text()) if summ.is_file() else None
     rec["analysis_dir"] = str(case / "analysis")
+    rec["gas_budget"] = run_gas_budget(case, rec["summary"], alpha_mf) if run.kind == "tfm" else None
     return rec
+
+
+def run_gas_budget(case: Path, summary: dict | None, alpha_mf: float | None) -> dict | None:
+    """vibrobed.gasbudget of a finished run, or None (no packing at U_mf given, no phases in its
+    analysis, or a flow not above U_mf)."""
+    phases = (summary or {}).get("phases")
+    if alpha_mf is None or not phases:
+        return None
+    u_b = ((summary.get("bubbles") or {}).get("u_b") or {}).get("mean")
+    try:
+        return gasbudget.gas_budget(phases, gasbudget.case_properties(case, float(alpha_mf)), u_b).as_dict()
+    except VibrobedError as err:
+        return {"error": str(err)}
 
 
 def reuse_records(records: list[dict], earlier: Path) -> list[dict]:
@@ -426,7 +443,8 @@ def main(argv: list[str] | None = None) -> int:
                     job(r)
             else:
                 segment.append(r)
-    records = [collect(r, runs_dir) for r in runs]
+    alpha_mf = operating_point(spec, profile).get("alpha_mf")
+    records = [collect(r, runs_dir, alpha_mf) for r in runs]
     if args.reuse:
         records = reuse_records(records, args.reuse)
         say(f"vibrobed-validate: {sum('reused_from' in r for r in records)} records reused from "

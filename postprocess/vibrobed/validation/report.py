@@ -607,6 +607,26 @@ def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
     return L
 
 
+def section_gas_budget(sel: Selection, op: dict) -> list[str]:
+    """Where the gas goes in each run with a budget (vibrobed gas-budget)."""
+    rows = [r for r in sel.done if (r.get("gas_budget") or {}).get("emulsion_alpha") is not None]
+    if not rows:
+        return []
+    L = [f"### Where the gas goes (`vibrobed gas-budget`, packing at U_mf {op.get('alpha_mf', '?')})", "",
+         "The two-phase theory keeps the emulsion at U_mf and sends all of U − U_mf into bubbles; an "
+         "emulsion that expands passes more gas (Ergun at its packing) and leaves less for them "
+         "(docs/postprocess/gas-budget.md).", "",
+         "| run | f Hz | emulsion α | gas through the emulsion, / U_mf | share of U − U_mf left for bubbles | "
+         "bubble fraction | visible bubble flow, share of U − U_mf |", "|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: (r["model"], r["U_Umf"], r["frequency"], r["amplitude"])):
+        b, umf = r["gas_budget"], (r.get("resolved") or {}).get("Umf")
+        through = b["emulsion_flow"] / umf if umf else None
+        L.append(f"| {run_label(r)} | {r['frequency']:g} | {_f(b['emulsion_alpha'], 1, 4)} | "
+                 f"{_f(through, 1, 2)} | {_f(b['bubble_share'], 1, 2)} | "
+                 f"{_f(b.get('bubble_fraction'), 1, 3)} | {_f(b.get('visible_share'), 1, 2)} |")
+    return L + [""]
+
+
 def section_free(sel: Selection, figs: dict[str, str]) -> list[str]:
     L = ["## 2. Free bubbling vs vibration (paper Fig. 4B)", ""]
     for fr, vb in sel.pairs:
@@ -852,6 +872,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     commit = runs_commit(sel.runs)
     L = section_header(prof, ps, op, mach, cmd, commit)
     L += section_models(sel, figs)
+    L += section_gas_budget(sel, op)
     L += section_free(sel, figs)
     L += section_frequency(sel, freq, figs)
     L += section_flow(sel)
