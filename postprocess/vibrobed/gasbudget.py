@@ -11,7 +11,9 @@ Per frame of solids fraction, in the analysis window after the spin-up:
 - the emulsion packing: the median solids fraction of the pixels whose gas fraction is below
   EMULSION_GAS_FRACTION (the bubbles, their grey rims and the gas gap excluded);
 - the bubble fraction: the share of the window's pixels whose gas fraction exceeds the
-  bubble threshold (the analysis's reported one).
+  bubble threshold (the analysis's reported one);
+- the grey fraction: the share between the two, gas fraction from EMULSION_GAS_FRACTION up to
+  the bubble threshold: voids too full of particles to count as bubbles, and bubble rims.
 
 The budget (``gas_budget``) sets against U_mf the gas an emulsion at that packing passes while
 drag carries its weight: Ergun's law at incipient fluidisation at the emulsion's voidage
@@ -51,6 +53,7 @@ class PhaseFractions:
         self.bubble_gas_fraction = bubble_gas_fraction
         self.emulsion = RunningStats()
         self.bubbles = RunningStats()
+        self.grey = RunningStats()
 
     def push(self, frame: Frame) -> None:
         if frame.time < self.spin_up or frame.quantity != SOLIDS_FRACTION:
@@ -63,9 +66,11 @@ class PhaseFractions:
         if dense.size:
             self.emulsion.add(np.median(dense))
         self.bubbles.add(np.mean(gas > self.bubble_gas_fraction))
+        self.grey.add(np.mean((gas >= EMULSION_GAS_FRACTION) & (gas <= self.bubble_gas_fraction)))
 
     def summary(self) -> dict:
         return {"emulsion_alpha": self.emulsion.as_dict(), "bubble_fraction": self.bubbles.as_dict(),
+                "grey_fraction": self.grey.as_dict(),
                 "emulsion_gas_fraction_below": EMULSION_GAS_FRACTION,
                 "bubble_gas_fraction_above": self.bubble_gas_fraction}
 
@@ -91,6 +96,7 @@ class GasBudget:
     excess: float  # [m/s] U - U_mf
     bubble_share: float  # (U - emulsion_flow) / (U - U_mf): 1 in the two-phase theory
     bubble_fraction: float | None
+    grey_fraction: float | None
     visible_bubble_flow: float | None  # [m/s] bubble_fraction x u_b
     visible_share: float | None  # visible_bubble_flow / (U - U_mf)
 
@@ -119,8 +125,9 @@ def gas_budget(phases: dict, bed: BedProperties, u_b: float | None = None) -> Ga
     flow = emulsion_flow(alpha, bed)
     excess = bed.U - bed.U_mf
     fraction = (phases.get("bubble_fraction") or {}).get("mean")
+    grey = (phases.get("grey_fraction") or {}).get("mean")
     visible = fraction * u_b if (fraction is not None and u_b is not None) else None
-    return GasBudget(alpha, flow, excess, (bed.U - flow) / excess, fraction, visible,
+    return GasBudget(alpha, flow, excess, (bed.U - flow) / excess, fraction, grey, visible,
                      None if visible is None else visible / excess)
 
 
@@ -173,6 +180,9 @@ def cmd_gas_budget(args: argparse.Namespace) -> int:
     print(f"  emulsion solids fraction {budget.emulsion_alpha:.4f}: it passes {mm(budget.emulsion_flow)} "
           f"({budget.emulsion_flow / bed.U_mf:.2f} U_mf)")
     print(f"  left for the bubbles: {budget.bubble_share:.2f} of the excess (two-phase theory: 1)")
+    if budget.grey_fraction is not None:
+        print(f"  area of the window: bubbles {budget.bubble_fraction:.4f}, grey voids and rims "
+              f"{budget.grey_fraction:.4f} (gas fraction {EMULSION_GAS_FRACTION:g} up to the bubble threshold)")
     if budget.visible_bubble_flow is not None:
         print(f"  visible bubble flow: bubble fraction {budget.bubble_fraction:.4f} x u_b {u_b:.3f} m/s = "
               f"{mm(budget.visible_bubble_flow)} ({budget.visible_share:.2f} of the excess)")

@@ -79,6 +79,8 @@ def test_phase_fractions_of_a_bed_with_bubbles_and_grey_rims():
     assert summary["emulsion_alpha"]["mean"] == pytest.approx(0.6)
     area = 2 * np.pi * 0.010**2 / (0.2 * 0.1)
     assert summary["bubble_fraction"]["mean"] == pytest.approx(area, rel=0.05)
+    rim = 2 * np.pi * (0.012**2 - 0.010**2) / (0.2 * 0.1)
+    assert summary["grey_fraction"]["mean"] == pytest.approx(rim, rel=0.1)
 
 
 def _case(tmp_path, phases=True):

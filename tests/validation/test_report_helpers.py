@@ -224,7 +224,7 @@ def test_the_gas_budget_table_shows_the_runs_that_have_one(tmp_path, monkeypatch
           "spin_up_periods": 7.5}
     gb = _record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2))
     gb.update(resolved={"Umf": 0.05}, gas_budget={"emulsion_alpha": 0.5912, "emulsion_flow": 0.06,
-                                                  "bubble_share": 0.45, "bubble_fraction": 0.021,
+                                                  "bubble_share": 0.45, "bubble_fraction": 0.021, "grey_fraction": 0.15,
                                                   "visible_share": 0.3})
     op = {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05, "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25,
           "alpha_mf": 0.606}
@@ -235,4 +235,4 @@ def test_the_gas_budget_table_shows_the_runs_that_have_one(tmp_path, monkeypatch
     assert "packing at U_mf 0.606" in section
     rows = [line for line in section.splitlines() if line.startswith("| ") and "---" not in line][1:]
     assert len(rows) == 1 and rows[0].startswith("| GuoBoyce")
-    assert "| 0.5912 | 1.20 | 0.45 | 0.021 | 0.30 |" in rows[0]
+    assert "| 0.5912 | 1.20 | 0.45 | 0.021 / 0.150 | 0.30 |" in rows[0]

@@ -617,13 +617,14 @@ def section_gas_budget(sel: Selection, op: dict) -> list[str]:
          "emulsion that expands passes more gas (Ergun at its packing) and leaves less for them "
          "(docs/postprocess/gas-budget.md).", "",
          "| run | f Hz | emulsion α | gas through the emulsion, / U_mf | share of U − U_mf left for bubbles | "
-         "bubble fraction | visible bubble flow, share of U − U_mf |", "|---|---|---|---|---|---|---|"]
+         "area: bubbles / grey voids | visible bubble flow, share of U − U_mf |", "|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: (r["model"], r["U_Umf"], r["frequency"], r["amplitude"])):
         b, umf = r["gas_budget"], (r.get("resolved") or {}).get("Umf")
         through = b["emulsion_flow"] / umf if umf else None
         L.append(f"| {run_label(r)} | {r['frequency']:g} | {_f(b['emulsion_alpha'], 1, 4)} | "
                  f"{_f(through, 1, 2)} | {_f(b['bubble_share'], 1, 2)} | "
-                 f"{_f(b.get('bubble_fraction'), 1, 3)} | {_f(b.get('visible_share'), 1, 2)} |")
+                 f"{_f(b.get('bubble_fraction'), 1, 3)} / {_f(b.get('grey_fraction'), 1, 3)} | "
+                 f"{_f(b.get('visible_share'), 1, 2)} |")
     return L + [""]
 
 
