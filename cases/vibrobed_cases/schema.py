@@ -102,6 +102,12 @@ SCHEMA: dict[str, Section] = {
         "thickness": Key(NUM, 0.01, "container thickness (z)", "m", gt=0),
         "geometry": Key((str,), "2D", "2D: one cell, empty front/back; 3D: thin 3D with walls",
                         choices=("2D", "3D")),
+        "particle_walls": Key((str,), "noSlip",
+                              "two-fluid solids at the walls: 'noSlip', 'slip' (free slip) or "
+                              "'JohnsonJackson' (partial slip, bed.specularity)",
+                              choices=("noSlip", "slip", "JohnsonJackson")),
+        "specularity": Key(NUM, 0.01, "specularity coefficient of the Johnson-Jackson walls "
+                           "(0: free slip, 1: the most tangential momentum lost)", "-", min=0, max=1),
     }),
     "flow": Section(doc="the fluidizing gas flow through the distributor", keys={
         "U_Umf": Key(NUM, 1.4, "superficial velocity over minimum fluidization velocity", "-", gt=0),

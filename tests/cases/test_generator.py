@@ -64,6 +64,21 @@ def test_blockmesh_cells_and_2d_3d_patches():
     assert all("frontAndBack" not in t for n, t in f3.items() if n.startswith(("0.orig", "system")))
 
 
+def test_particle_walls_no_slip_slip_or_johnson_jackson_and_the_gas_keeps_no_slip():
+    def walls(text: str) -> str:
+        return re.search(r"^    walls\s*\{(.*?)^    \}", text, re.M | re.S).group(1)
+    assert entry(walls(files()["0.orig/U.particles"]), "type") == "noSlip"
+    assert entry(walls(files("bed.particle_walls='slip'")["0.orig/U.particles"]), "type") == "slip"
+    jj = files("bed.geometry='3D'", "bed.particle_walls='JohnsonJackson'", "bed.specularity=0.05")
+    assert entry(walls(jj["0.orig/U.particles"]), "type") == "JohnsonJacksonParticleSlip"
+    assert float(entry(walls(jj["0.orig/U.particles"]), "specularityCoefficient")) == 0.05
+    assert entry(walls(jj["0.orig/U.air"]), "type") == "noSlip"
+    with pytest.raises(Exception, match="particle_walls"):
+        files("bed.particle_walls='sticky'")
+    with pytest.raises(Exception, match="specularity"):
+        files("bed.specularity=2")
+
+
 def test_free_bubbling_and_oscillation_variants():
     free = files("vibration.amplitude=0")
     assert entry(free["constant/frameMotionProperties"], "frameMotion") == "none"
@@ -148,8 +163,10 @@ def test_openfoam_reads_every_dictionary(tmp_path, variant, run_foam):
 
 @pytest.mark.foam
 @pytest.mark.parametrize("variant", [["vibration.amplitude=0", *OSC], [*OSC],
-                                     ["bed.geometry='3D'", "bed.thickness=0.02"]],
-                         ids=["gas-oscillation", "vibration+oscillation", "thin-3D"])
+                                     ["bed.geometry='3D'", "bed.thickness=0.02"],
+                                     ["bed.geometry='3D'", "bed.thickness=0.02",
+                                      "bed.particle_walls='JohnsonJackson'", "bed.specularity=0.05"]],
+                         ids=["gas-oscillation", "vibration+oscillation", "thin-3D", "thin-3D-JohnsonJackson"])
 def test_variants_run_a_few_steps(tmp_path, variant, run_foam):
     """The variants the tutorials do not cover start and step with the solver."""
     case = tmp_path / "c"
