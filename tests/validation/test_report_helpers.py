@@ -159,6 +159,7 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     # rewritten from an earlier report: no summary, no case; its own analysis and figure stay
     monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
                                                 "values": {}, "wall_s": 0.0})
+    monkeypatch.setattr(rep, "code_changed_since", lambda commit, repo=None: [])   # code as it ran
     ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
           "spin_up_periods": 7.5}
     (tmp_path / "figures").mkdir()
@@ -181,6 +182,31 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     assert "![snap](figures/snapshots-SC.png)" in md
     gb = next(line for line in md.splitlines() if line.startswith("| GuoBoyce"))
     assert "†" not in gb
+    assert "Out of date since" not in md            # nothing changed since it ran
+
+
+def test_a_reused_record_older_than_the_code_puts_an_out_of_date_banner_on_top(tmp_path, monkeypatch):
+    from vibrobed import provenance
+    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
+                                                "values": {}, "wall_s": 0.0})
+    monkeypatch.setattr(rep, "oldest_commit", lambda commits, repo=None: sorted(commits)[0])
+    monkeypatch.setattr(rep, "code_changed_since", lambda commit, repo=None:
+                        ["postprocess/vibrobed/bubbles.py", "postprocess/vibrobed/validation/report.py"])
+    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
+          "spin_up_periods": 7.5}
+    earlier = _record("SC", "SchaefferAlphaMax", None)
+    earlier.pop("analysis_dir")
+    earlier.update(m=rep.metrics(summary(0.44, 0.59)), commit="b" * 40, reused_from="old.json")
+    new = dict(_record("GB", "GuoBoyce", summary(0.8, 0.2)), commit="c" * 40)
+    rep.write({"profile": "slab", "profile_settings": ps, "runs": [new, earlier],
+               "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
+                                   "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25}}, tmp_path, tmp_path)
+    head = (tmp_path / "validation.md").read_text().splitlines()[:6]
+    banner = next(line for line in head if line.startswith("> **Out of date since bbbbbbb**"))
+    assert "SchaefferAlphaMax 2 mm U/Umf 1.37" in banner and "GuoBoyce" not in banner
+    assert "1 files" in banner and "bubbles.py" in banner and "report.py" not in banner   # writer code is applied
+    state = provenance._BANNER.search("\n".join(head))
+    assert state.group(1) == "bbbbbbb" and "rows marked †" in state.group(2)
 
 
 def test_lambda_v_of_the_map_stands_beside_that_of_the_rows():

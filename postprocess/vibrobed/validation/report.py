@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..foamenv import repo_root
-from ..provenance import oldest_commit, provenance_line
+from ..provenance import WRITER_PATHS, code_changed_since, oldest_commit, out_of_date_banner, provenance_line
 from ..structuremap import MIN_BUBBLES_PER_ROW, MIN_CONTRAST
 from ..theory import PAPER_TABLE1
 
@@ -226,6 +226,26 @@ REUSED_MARK = " †"
 
 def reused_mark(r: dict) -> str:
     return REUSED_MARK if r.get("reused_from") else ""
+
+
+def reused_banner(runs: list[dict]) -> list[str]:
+    """The out-of-date banner of a report holding earlier records whose solver, cases or analysis
+    changed after they ran: it names their rows (the report's marker carries their commit)."""
+    old = [r for r in runs if r.get("reused_from") and r.get("commit")]
+    if not old:
+        return []
+    commit = oldest_commit([r["commit"] for r in old])
+    try:
+        changed = [f for f in code_changed_since(commit) if not f.startswith(WRITER_PATHS)]
+    except ValueError:                       # the commit is not in this checkout
+        changed = ["(the commit is not in this checkout)"]
+    if not changed:
+        return []
+    labels = ", ".join(run_label(r).replace(REUSED_MARK, "") for r in old)
+    reason = (f"the rows marked † ({labels}) are records of runs made and analysed at {commit[:7]}, "
+              f"not rerun for this report, and {len(changed)} files of the solver, cases or analysis "
+              f"changed since (e.g. {', '.join(changed[:3])}).")
+    return [out_of_date_banner(commit, "the numbers and snapshot strips of the rows marked †", reason), ""]
 
 
 def reused_note(runs: list[dict]) -> list[str]:
@@ -872,6 +892,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
 
     commit = runs_commit(sel.runs)
     L = section_header(prof, ps, op, mach, cmd, commit)
+    L[2:2] = reused_banner(sel.runs)                 # under the marker, where tests/reports reads it
     L += section_models(sel, figs)
     L += section_gas_budget(sel, op)
     L += section_free(sel, figs)
