@@ -166,7 +166,9 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     (tmp_path / "figures" / "snapshots-SC.png").write_bytes(b"png")
     earlier = _record("SC", "SchaefferAlphaMax", None)
     earlier.pop("analysis_dir")
-    earlier.update(m=rep.metrics(summary(0.44, 0.59, per_row=2.2)), commit="bdcb86f" + "0" * 33,
+    m = rep.metrics(summary(0.44, 0.59, per_row=2.2))
+    m["per_row_by_threshold"] = {"0.7": 3.0, "0.8": 2.2}            # as read back from JSON
+    earlier.update(m=m, commit="bdcb86f" + "0" * 33,
                    reused_from="docs/reports/slab/validation.json",
                    snapshot_figure="figures/snapshots-SC.png")
     runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), earlier]
