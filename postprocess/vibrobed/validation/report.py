@@ -217,6 +217,8 @@ def run_label(r: dict) -> str:
         else f" ({r['application']})"
     if r.get("amplitude") == 0.0 and r.get("kind") == "tfm":
         extra += " no vibration"
+    elif r.get("frequency", 5.0) != 5.0:
+        extra += f" {r['frequency']:g} Hz"
     return f"{r['model']} {r['cell_mm']:g} mm U/Umf {r['U_Umf']:g}{extra}{reused_mark(r)}"
 
 
