@@ -100,24 +100,33 @@ def _record(name, model, summ, U=1.37, A=4.5e-3, scenes=("ladder",)):
             "summary": summ, "analysis_dir": "/nonexistent", "commit": ""}
 
 
-def test_a_one_mesh_profile_writes_its_bed_and_no_error_report(tmp_path, monkeypatch):
-    # the slab profile: one mesh, its own bed text; no ladder, so no error-against-run-time file
+SLAB = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
+        "spin_up_periods": 7.5}
+SLAB_POINT = {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243, "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25}
+
+
+@pytest.fixture
+def slab_report(tmp_path, monkeypatch):
+    """Writes a slab-profile report of the given records into tmp_path; returns its text."""
     monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
                                                 "values": {}, "wall_s": 0.0})
-    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
-          "spin_up_periods": 7.5, "bed_text": "thin-3D slab 0.20 m wide",
-          "model_text": "Guo–Boyce with delta = 0.03"}
+
+    def write(runs: list[dict], ps: dict | None = None, op: dict | None = None) -> str:
+        rep.write({"profile": "slab", "profile_settings": {**SLAB, **(ps or {})},
+                   "operating_point": {**SLAB_POINT, **(op or {})}, "runs": runs}, tmp_path, tmp_path)
+        return (tmp_path / "validation.md").read_text()
+    return write
+
+
+def test_a_one_mesh_profile_writes_its_bed_and_no_error_report(tmp_path, slab_report):
+    # the slab profile: one mesh, its own bed text; no ladder, so no error-against-run-time file
     runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)),
             _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6, per_row=1.0)),
             _record("SS", "SrivastavaSundaresan", summary(0.99, 0.99, db=None, per_frame=0.0)),
             _record("GBfree", "GuoBoyce", summary(None, None, db=None, per_frame=0.0), A=0.0,
                     scenes=("free",))]
-    data = {"profile": "slab", "profile_settings": ps,
-            "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
-                                "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25},
-            "runs": runs}
-    rep.write(data, tmp_path, tmp_path)
-    md = (tmp_path / "validation.md").read_text()
+    md = slab_report(runs, ps={"bed_text": "thin-3D slab 0.20 m wide",
+                               "model_text": "Guo–Boyce with delta = 0.03"})
     header = md.split("## 1.")[0]
     assert "thin-3D slab 0.20 m wide" in header and "2D bed" not in header
     assert "Guo–Boyce with delta = 0.03" in md
@@ -155,13 +164,9 @@ def test_a_free_bed_with_bands_and_no_bubbles_forms_no_ratio():
     assert "vibrated/free r(2T) =" not in text
 
 
-def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_path, monkeypatch):
+def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_path, monkeypatch, slab_report):
     # rewritten from an earlier report: no summary, no case; its own analysis and figure stay
-    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
-                                                "values": {}, "wall_s": 0.0})
     monkeypatch.setattr(rep, "code_changed_since", lambda commit, repo=None: [])   # code as it ran
-    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
-          "spin_up_periods": 7.5}
     (tmp_path / "figures").mkdir()
     (tmp_path / "figures" / "snapshots-SC.png").write_bytes(b"png")
     earlier = _record("SC", "SchaefferAlphaMax", None)
@@ -171,13 +176,7 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     earlier.update(m=m, commit="bdcb86f" + "0" * 33,
                    reused_from="docs/reports/slab/validation.json",
                    snapshot_figure="figures/snapshots-SC.png")
-    runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), earlier]
-    data = {"profile": "slab", "profile_settings": ps,
-            "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
-                                "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25},
-            "runs": runs}
-    rep.write(data, tmp_path, tmp_path)
-    md = (tmp_path / "validation.md").read_text()
+    md = slab_report([_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), earlier])
     row = next(line for line in md.splitlines() if line.startswith("| SchaefferAlphaMax"))
     assert "†" in row and "0.440" in row and "**no rows**" in row
     assert "taken from docs/reports/slab/validation.json" in md and "commit bdcb86f" in md
@@ -187,23 +186,16 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     assert "Out of date since" not in md            # nothing changed since it ran
 
 
-def test_a_reused_record_older_than_the_code_puts_an_out_of_date_banner_on_top(tmp_path, monkeypatch):
+def test_a_reused_record_older_than_the_code_puts_an_out_of_date_banner_on_top(monkeypatch, slab_report):
     from vibrobed import provenance
-    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
-                                                "values": {}, "wall_s": 0.0})
     monkeypatch.setattr(rep, "oldest_commit", lambda commits, repo=None: sorted(commits)[0])
     monkeypatch.setattr(rep, "code_changed_since", lambda commit, repo=None:
                         ["postprocess/vibrobed/bubbles.py", "postprocess/vibrobed/validation/report.py"])
-    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
-          "spin_up_periods": 7.5}
     earlier = _record("SC", "SchaefferAlphaMax", None)
     earlier.pop("analysis_dir")
     earlier.update(m=rep.metrics(summary(0.44, 0.59)), commit="b" * 40, reused_from="old.json")
     new = dict(_record("GB", "GuoBoyce", summary(0.8, 0.2)), commit="c" * 40)
-    rep.write({"profile": "slab", "profile_settings": ps, "runs": [new, earlier],
-               "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
-                                   "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25}}, tmp_path, tmp_path)
-    head = (tmp_path / "validation.md").read_text().splitlines()[:6]
+    head = slab_report([new, earlier]).splitlines()[:6]
     banner = next(line for line in head if line.startswith("> **Out of date since bbbbbbb**"))
     assert "SchaefferAlphaMax 2 mm U/Umf 1.37" in banner and "GuoBoyce" not in banner
     assert "1 files" in banner and "bubbles.py" in banner and "report.py" not in banner   # writer code is applied
@@ -222,43 +214,27 @@ def test_lambda_v_of_the_map_stands_beside_that_of_the_rows():
     assert rep.metrics(summary(0.8, 0.2))["lambda_V_map"] is None     # no map: no number
 
 
-def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(tmp_path, monkeypatch):
-    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
-                                                "values": {}, "wall_s": 0.0})
-    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
-          "spin_up_periods": 7.5, "frequency_cell": 2.0}
+def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(slab_report):
     high = _record("GB16", "GuoBoyce", summary(0.7, 0.3, db=0.016, per_row=2.5), U=1.6,
                    scenes=("flow",))
     low = dict(_record("GB12", "GuoBoyce", None, U=1.2, scenes=("flow",)), done=False)
     runs = [_record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), high, low]
-    data = {"profile": "slab", "profile_settings": ps,
-            "operating_point": {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05243,
-                                "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25},
-            "runs": runs}
-    rep.write(data, tmp_path, tmp_path)
-    md = (tmp_path / "validation.md").read_text()
+    md = slab_report(runs, ps={"frequency_cell": 2.0})
     section = md.split("## 3a. Gas-flow window")[1].split("\n## ")[0]
     rows = [line for line in section.splitlines() if line.startswith("| 1.")]
     assert [row.split("|")[1].strip() for row in rows] == ["1.37", "1.6"]
     assert "16.0" in rows[1] and "**rows**" in rows[1]
     assert "Not finished for this report: U/Umf 1.2 (`GB12`)" in section
-    assert rep.section_flow(rep.select(runs[:1], ps, data["operating_point"])) == []
+    assert rep.section_flow(rep.select(runs[:1], SLAB, SLAB_POINT)) == []
 
 
-def test_the_gas_budget_table_shows_the_runs_that_have_one(tmp_path, monkeypatch):
-    monkeypatch.setattr(rep, "theory", lambda: {"table1_text": "", "table1_wall_s": 0.0,
-                                                "values": {}, "wall_s": 0.0})
-    ps = {"cell_sizes": [2.0], "reference_cell": 2.0, "extra_cells": [], "end_periods": 20,
-          "spin_up_periods": 7.5}
+def test_the_gas_budget_table_shows_the_runs_that_have_one(slab_report):
     gb = _record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2))
     gb.update(resolved={"Umf": 0.05}, gas_budget={"emulsion_alpha": 0.5912, "emulsion_flow": 0.06,
-                                                  "bubble_share": 0.45, "bubble_fraction": 0.021, "grey_fraction": 0.15,
-                                                  "visible_share": 0.3})
-    op = {"U_Umf": 1.37, "U_Umf_ss": 1.25, "Umf": 0.05, "paper_U_Umf": 1.37, "paper_U_Umf_ss": 1.25,
-          "alpha_mf": 0.606}
-    rep.write({"profile": "slab", "profile_settings": ps, "operating_point": op,
-               "runs": [gb, _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6))]}, tmp_path, tmp_path)
-    md = (tmp_path / "validation.md").read_text()
+                                                  "bubble_share": 0.45, "bubble_fraction": 0.021,
+                                                  "grey_fraction": 0.15, "visible_share": 0.3})
+    md = slab_report([gb, _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6))],
+                     op={"Umf": 0.05, "alpha_mf": 0.606})
     section = md.split("### Where the gas goes")[1].split("\n## ")[0]
     assert "packing at U_mf 0.606" in section
     rows = [line for line in section.splitlines() if line.startswith("| ") and "---" not in line][1:]
