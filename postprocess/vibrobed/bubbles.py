@@ -159,7 +159,7 @@ def detect_bubbles(frame: Frame, settings: DetectionSettings, keep_labels: bool 
 #: a new row where the height step to the next bubble exceeds this many median diameters: equal
 #: bubbles closer in height than one diameter overlap vertically and so sit in one row.  Half a
 #: diameter split the rows of a lattice whose bubbles scatter in height by half a diameter and
-#: read its lambda_V about a third low (tests/postprocess/test_bubbles.py)
+#: read its lambda_V about a third low (tests/postprocess/test_analysis.py, test_pattern.py)
 ROW_GAP_DIAMETERS = 1.0
 
 

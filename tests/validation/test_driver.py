@@ -116,12 +116,14 @@ def test_reuse_takes_only_the_same_cases_unfinished_here(tmp_path):
     runs = drv.expand(drv.SCENES, "slab", ["ladder", "free"])
     records = [drv.collect(r, tmp_path) for r in runs]          # no case here: none finished
     gb, free = records[0], next(r for r in records if r["name"].endswith("A0_T20"))
-    earlier = {"runs": [dict(gb, done=True, m={"r2T": 0.8}, commit="ab" * 20, analysis_dir="/x"),
+    earlier = {"runs": [dict(gb, done=True, m={"r2T": 0.8, "per_row_by_threshold": {"0.7": 3.0}},
+                             commit="ab" * 20, analysis_dir="/x"),
                         dict(free, key="0" * 16, done=True, m={"r2T": -0.5})]}   # other settings
     path = tmp_path / "validation.json"
     path.write_text(json.dumps(earlier))
     out = drv.reuse_records(records, path)
-    assert out[0]["reused_from"].endswith("validation.json") and out[0]["m"] == {"r2T": 0.8}
+    assert out[0]["reused_from"].endswith("validation.json")
+    assert out[0]["m"] == {"r2T": 0.8, "per_row_by_threshold": {0.7: 3.0}}   # threshold keys numbers again
     assert out[0]["summary"] is None and "analysis_dir" not in out[0]
     assert [r["name"] for r in out] == [r["name"] for r in records]
     assert not any("reused_from" in r for r in out[1:])        # the free run's key differs

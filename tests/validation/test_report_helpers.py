@@ -172,7 +172,7 @@ def test_a_reused_record_keeps_its_metrics_and_is_marked_with_its_commit(tmp_pat
     earlier = _record("SC", "SchaefferAlphaMax", None)
     earlier.pop("analysis_dir")
     m = rep.metrics(summary(0.44, 0.59, per_row=2.2))
-    m["per_row_by_threshold"] = {"0.7": 3.0, "0.8": 2.2}            # as read back from JSON
+    m["per_row_by_threshold"] = {0.7: 3.0, 0.8: 2.2}
     earlier.update(m=m, commit="bdcb86f" + "0" * 33,
                    reused_from="docs/reports/slab/validation.json",
                    snapshot_figure="figures/snapshots-SC.png")

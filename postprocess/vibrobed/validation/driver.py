@@ -343,7 +343,10 @@ def reuse_records(records: list[dict], earlier: Path) -> list[dict]:
         if rec["done"] or prior is None:
             out.append(rec)
             continue
-        kept = dict(prior, summary=None, reused_from=where, scenes=rec["scenes"])
+        m = dict(prior["m"])
+        if m.get("per_row_by_threshold"):           # JSON keeps the threshold keys as text
+            m["per_row_by_threshold"] = {float(k): v for k, v in m["per_row_by_threshold"].items()}
+        kept = dict(prior, m=m, summary=None, reused_from=where, scenes=rec["scenes"])
         kept.pop("analysis_dir", None)       # its case is not on this machine
         out.append(kept)
     return out

@@ -439,8 +439,6 @@ def _score(runs: list[dict]) -> None:
     for r in runs:
         if r.get("reused_from") and r.get("m"):
             r["m"] = dict(r["m"])                # the earlier report's own analysis
-            if r["m"].get("per_row_by_threshold"):    # JSON gave its threshold keys as text
-                r["m"]["per_row_by_threshold"] = {float(k): v for k, v in r["m"]["per_row_by_threshold"].items()}
         else:
             r["m"] = metrics(r.get("summary"))
         r["verdict"] = verdict(r["m"])
