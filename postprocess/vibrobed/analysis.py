@@ -48,6 +48,7 @@ from .gasbudget import PhaseFractions
 from .pattern import PatternAutocorrelation
 from .report import SUMMARY_NAME, write_csv, write_json
 from .rowbirth import RowBirth, RowBirthSettings
+from .rowpassage import RowPassage, RowPassageSettings
 from .sources import FrameSource
 
 #: Window modes: 'auto' = 'bed' unless the source's grid is a window the user gave.
@@ -287,6 +288,8 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     pattern = PatternAutocorrelation(settings.spin_up)
     phases = PhaseFractions(settings.spin_up, settings.thresholds[0])
     birth = RowBirth(RowBirthSettings(period, settings.spin_up)) if period else None
+    passage = RowPassage(RowPassageSettings(replace(settings.detection, gas_threshold=settings.thresholds[0]),
+                                                    settings.spin_up, period))
     frames_read = 0
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
                     leave=False)
@@ -306,6 +309,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
             frame = full if window.is_whole else full.cropped(window)
             pattern.push(frame)
             phases.push(frame)
+            passage.push(frame)
             if birth is not None:
                 birth.push(frame)
             if correlator is not None:
@@ -363,6 +367,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         summary["figures"].append("correlation.png")
     summary["pattern"] = pattern.spacing().as_dict()
     summary["phases"] = phases.summary()
+    summary["row_passage"] = passage.summary()
     if birth is not None and birth.grid is not None and birth.grid.ny >= 2:
         summary["row_birth"] = birth.summary()
         plots.row_birth(summary["row_birth"], output / "row_birth.png", f"{name} ({window.mode} window)".strip())

@@ -31,6 +31,7 @@ from .errors import VibrobedError
 from .readers import frame_motion_frequency, frame_motion_start
 from .report import load_summary, markdown_report, prepare_output_dir, refuse_existing_file, write_csv, write_json
 from .rowbirth import describe as describe_row_birth
+from .rowpassage import describe as describe_row_passage
 from .sources import KINDS, SourceOptions, open_source
 
 EXIT_INPUT_ERROR = 1
@@ -260,6 +261,8 @@ def _print_summary(summary: dict) -> None:
         print(line)
     if summary.get("row_birth"):
         print(f"  {describe_row_birth(summary['row_birth'])}")
+    if summary.get("row_passage"):
+        print(f"  {describe_row_passage(summary['row_passage'])}")
     for key, text in (("r", "r"), ("r_fluctuation", "fluctuation r"), ("r_lateral", "lateral r")):
         for label, stat in correlation.get(key, {}).items():
             undefined = stat.get("undefined_after_spin_up", 0)

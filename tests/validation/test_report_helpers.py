@@ -214,6 +214,23 @@ def test_lambda_v_of_the_map_stands_beside_that_of_the_rows():
     assert rep.metrics(summary(0.8, 0.2))["lambda_V_map"] is None     # no map: no number
 
 
+@pytest.mark.parametrize("spacing, verdict", [(0.075, "+21 %, outside the target"), (0.066, "+6 %, within the target")])
+def test_lambda_v_of_the_rows_passage_is_scored_beside_that_of_one_frame(spacing, verdict):
+    summ = summary(0.8, 0.2, per_row=3.0)
+    summ["bubbles"]["lambda_V"] = {"mean": 0.025, "sd": 0.01, "count": 41}
+    summ["row_passage"] = {"lambda_v": spacing, "period_over_T": 1.0}
+    vib = _run("GuoBoyce", summ)
+    text = "\n".join(rep._statements([vib], None, vib, None, None, None, {}, 1.25))
+    assert "λ_V = 25.0 mm (-60 % of 62 mm" in text
+    assert f"from the rows' passage (a row every 1.00 T): λ_V = {spacing * 1e3:.0f} mm ({verdict})" in text
+    assert rep._lambda_v_cell(vib["m"]) == f"25.0 (- / {spacing * 1e3:.0f})"
+    # no regular passage: no number, and no statement
+    summ["row_passage"] = {"lambda_v": None, "period_over_T": None, "why": "the voids pass at no regular interval"}
+    m = rep.metrics(summ)
+    assert m["lambda_V_passage"] is None and "passage" not in "\n".join(
+        rep._statements([_run("GuoBoyce", summ)], None, _run("GuoBoyce", summ), None, None, None, {}, 1.25))
+
+
 def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(slab_report):
     high = _record("GB16", "GuoBoyce", summary(0.7, 0.3, db=0.016, per_row=2.5), U=1.6,
                    scenes=("flow",))

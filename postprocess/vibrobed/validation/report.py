@@ -85,7 +85,17 @@ def metrics(summary: dict | None) -> dict[str, float | None]:
     m["tracks"] = b.get("tracks")
     # the same spacing read off the mean autocorrelation map, which needs no row grouping
     m["lambda_V_map"] = (summary.get("pattern") or {}).get("lambda_v")
+    # and from the rows' passage, which needs no frame holding two rows
+    passage = summary.get("row_passage") or {}
+    m["lambda_V_passage"] = passage.get("lambda_v")
+    m["passage_period_T"] = passage.get("period_over_T") if m["lambda_V_passage"] is not None else None
     return m
+
+
+def _lambda_v_cell(m: dict) -> str:
+    """lambda_V of the rows in one frame, with that of the autocorrelation map and of the rows' passage."""
+    return (f"{_f(m['lambda_V'], 1e3, 1)} ({_f(m.get('lambda_V_map'), 1e3, 0)} / "
+            f"{_f(m.get('lambda_V_passage'), 1e3, 0)})")
 
 
 def verdict(m: dict) -> str:
@@ -602,7 +612,7 @@ def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: 
 
 def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
     L = ["## 1. Frictional models at the paper's Fig. 6 conditions", "",
-         "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm (map) | "
+         "| run | r(2T) | r(T) | r(2T)−r(T) | D_b mm (spread sd) | u_b m/s | λ_H mm | λ_V mm (map / passage) | "
          "bubbles/row | bubbles/frame | D_b at gas fraction 0.7 / 0.85 mm | "
          "bubbles/row at 0.7 / 0.85 | verdict | paper (Fig. 6) | wall s |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -612,7 +622,7 @@ def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
                  f"{_f(m['r1T'], 1, 3, sd=m['r1T_sd'])} | {_f(_dr(m), 1, 3)} | "
                  f"{_f(m['D_b'], 1e3, 1, m['D_b_sd'])} (n={m['D_b_n'] or 0}) | "
                  f"{_f(m['u_b'], 1, 2, m['u_b_sd'])} | {_f(m['lambda_H'], 1e3, 1)} | "
-                 f"{_f(m['lambda_V'], 1e3, 1)} ({_f(m.get('lambda_V_map'), 1e3, 0)}) | "
+                 f"{_lambda_v_cell(m)} | "
                  f"{_f(m['per_row'], 1, 1)} | "
                  f"{_f(m['per_frame'], 1, 1)} | {_f(m.get('D_b_at_0.7'), 1e3, 1)} / "
                  f"{_f(m.get('D_b_at_0.85'), 1e3, 1)} | {_f(m.get('per_row_at_0.7'), 1, 1)} / "
@@ -710,14 +720,14 @@ def section_flow(sel: Selection) -> list[str]:
         rows.append(main)
     L = [f"## 3a. Gas-flow window (Guo–Boyce, {cell:g} mm, 5 Hz, 4.5 mm)", "",
          "| U/Umf | r(2T) | r(T) | r(2T)−r(T) | verdict | D_b mm | u_b m/s | λ_H mm | "
-         "λ_V mm (map) | bubbles/row | bubbles/frame | wall s |",
+         "λ_V mm (map / passage) | bubbles/row | bubbles/frame | wall s |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(rows, key=lambda r: r["U_Umf"]):
         m = r["m"]
         L.append(f"| {r['U_Umf']:g}{reused_mark(r)} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
                  f"{_f(m['r1T'], 1, 3)} | {_f(_dr(m), 1, 3)} | **{r['verdict']}** | "
                  f"{_f(m['D_b'], 1e3, 1)} | {_f(m['u_b'])} | {_f(m['lambda_H'], 1e3, 1)} | "
-                 f"{_f(m['lambda_V'], 1e3, 1)} ({_f(m.get('lambda_V_map'), 1e3, 0)}) | "
+                 f"{_lambda_v_cell(m)} | "
                  f"{_f(m['per_row'], 1, 1)} | {_f(m['per_frame'], 1, 1)} | "
                  f"{_f(r.get('clock_s'), 1, 0)} |")
     L.append("")
@@ -984,6 +994,14 @@ def _statements(model_rows, free, vib, freq, dem, th_pt, tv, u_ss: float) -> lis
                      f"within ±{LAMBDA_V_TOL * 100:.0f} %"
                      + (f"; the autocorrelation map's nearest row: {m['lambda_V_map'] * 1e3:.0f} mm)"
                         if m.get("lambda_V_map") else ")"))
+        if m.get("lambda_V_passage") is not None:
+            dl = (m["lambda_V_passage"] - EXPERIMENT["lambda_V"]) / EXPERIMENT["lambda_V"] * 100
+            within = abs(dl) <= LAMBDA_V_TOL * 100
+            period = m.get("passage_period_T")
+            line += (f"; from the rows' passage (a row every {period:.2f} T"
+                     if period is not None else "; from the rows' passage (")
+            line += (f"): λ_V = {m['lambda_V_passage'] * 1e3:.0f} mm ({dl:+.0f} %, "
+                     + ("within" if within else "outside") + " the target)")
         S.append(line + ".")
     if free and vib:
         rf, rv = free["m"]["r2T"], vib["m"]["r2T"]
