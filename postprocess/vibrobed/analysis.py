@@ -368,6 +368,11 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     summary["pattern"] = pattern.spacing().as_dict()
     summary["phases"] = phases.summary()
     summary["row_passage"] = passage.summary()
+    if passage.times:
+        plots.row_passage(np.asarray(passage.times), window.grid.y_centres(), np.array(passage.shares),
+                          summary["row_passage"], output / "row_passage.png", period,
+                          f"{name} ({window.mode} window)".strip())
+        summary["figures"].append("row_passage.png")
     if birth is not None and birth.grid is not None and birth.grid.ny >= 2:
         summary["row_birth"] = birth.summary()
         plots.row_birth(summary["row_birth"], output / "row_birth.png", f"{name} ({window.mode} window)".strip())

@@ -345,3 +345,58 @@ def row_birth(summary: dict, path: Path, title: str = "") -> Path:
     figure.suptitle(f"{title}: base packing against the bubbles above".strip(": "), fontsize=8)
     figure.tight_layout()
     return _save(figure, path)
+
+
+#: the row-passage figure shows at most this many periods (from the first frame after the spin-up)
+PASSAGE_PERIODS_SHOWN = 6
+
+
+def row_passage(times: np.ndarray, heights: np.ndarray, shares: np.ndarray, summary: dict, path: Path,
+                period: float | None = None, title: str = "") -> Path:
+    """The void share of every pixel row against time and height (vibrobed.rowpassage): each
+    passing row is a stripe rising with the rows' phase speed; the band the measure uses and,
+    when there is a spacing, a line of that phase speed once every passage period."""
+    times, heights, shares = np.asarray(times), 1000 * np.asarray(heights), np.asarray(shares)
+    if period:
+        shown = times <= times[0] + PASSAGE_PERIODS_SHOWN * period + 1e-9
+        times, shares = times[shown], shares[shown]
+    figure = _figure(7.2, 3.6)
+    ax = figure.subplots()
+    image = ax.pcolormesh(times, heights, shares.T, shading="nearest", cmap="magma", vmin=0.0,
+                          vmax=max(float(shares.max()), 1e-9))
+    figure.colorbar(image, ax=ax, label=f"void share (gas fraction > {summary['gas_threshold']:g})")
+    if summary.get("band"):
+        for y in summary["band"]:
+            ax.axhline(1000 * y, color="c", lw=0.8, ls="--")
+    if period:
+        for k in np.arange(np.ceil(times[0] / period), times[-1] / period + 1e-9):
+            ax.axvline(k * period, color="0.6", lw=0.5)
+    if summary.get("lambda_v") is not None:
+        low, high = summary["band"]
+        rise = (high - low) / summary["phase_speed"]
+        # a line of the fitted phase speed through the band once every passage period, laid on the
+        # stripes: the offset whose lines cross the most void share
+        along = np.linspace(0.0, 1.0, 20)
+
+        def crossed(offset: float) -> float:
+            starts = np.arange(times[0] + offset, times[-1] - rise, summary["period"])
+            t = (starts[:, None] + rise * along[None, :]).ravel()
+            y = np.broadcast_to(1000 * (low + (high - low) * along), (starts.size, along.size)).ravel()
+            frame = np.clip(np.searchsorted(times, t), 0, times.size - 1)
+            row = np.clip(np.searchsorted(heights, y), 0, heights.size - 1)
+            return float(shares[frame, row].sum())
+
+        offsets = np.linspace(0.0, summary["period"], 40, endpoint=False)
+        best = offsets[int(np.argmax([crossed(offset) for offset in offsets]))]
+        for start in np.arange(times[0] + best, times[-1] - rise, summary["period"]):
+            ax.plot([start, start + rise], [1000 * low, 1000 * high], color="w", lw=0.8, ls=":")
+        said = (f"a row every {summary['period']:.3f} s, rising at {summary['phase_speed']:.2f} m/s: "
+                f"lambda_V = {summary['lambda_v'] * 1000:.0f} mm (dotted: that speed)")
+    else:
+        said = f"no spacing: {summary.get('why')}"
+    ax.set_title(said, fontsize=7)
+    ax.set_xlabel("t [s]" + (" (grey lines: periods)" if period else ""))
+    ax.set_ylabel("height y in the window [mm]")
+    figure.suptitle(f"{title}: rows' passage (band dashed)".strip(": "), fontsize=8)
+    figure.tight_layout()
+    return _save(figure, path)

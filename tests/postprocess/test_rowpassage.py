@@ -69,6 +69,7 @@ def test_a_lattice_keeps_its_row_spacing_where_frames_show_one_row(tmp_path, cle
     assert passage["period_over_T"] == pytest.approx(1.0, rel=0.02)
     assert passage["phase_speed"] == pytest.approx(LATTICE.rise_speed, rel=0.05)
     assert passage["lambda_v"] == pytest.approx(LATTICE.lambda_v, rel=0.05)
+    assert "row_passage.png" in summary["figures"] and (tmp_path / "row_passage.png").stat().st_size > 0
     if clear_from > 0:
         # the voids are clear from 60 mm to the window's top (about 108 mm): 48 mm, less than
         # the 66 mm spacing, so no frame holds two rows and the per-frame spacing has no sample
@@ -94,8 +95,10 @@ def test_chaotic_rising_bubbles_have_no_row_spacing(tmp_path, seed):
 
 
 def test_a_bed_that_only_heaves_has_no_row_passage(tmp_path):
-    passage = _analyse(_source(None), tmp_path)["row_passage"]
+    summary = _analyse(_source(None), tmp_path)
+    passage = summary["row_passage"]
     assert passage["frames"] > 50 and passage["lambda_v"] is None
+    assert "row_passage.png" in summary["figures"]  # drawn all the same: an empty picture says it too
     assert passage["why"] == "no void pixel in any frame"
 
 

@@ -1,5 +1,6 @@
 # vibroBed: the validation report's criterion and error helpers on synthetic summaries
 # (fast; part of the default test run). License: GPL-3.0-or-later
+import json
 import math
 
 import pytest
@@ -229,6 +230,20 @@ def test_lambda_v_of_the_rows_passage_is_scored_beside_that_of_one_frame(spacing
     m = rep.metrics(summ)
     assert m["lambda_V_passage"] is None and "passage" not in "\n".join(
         rep._statements([_run("GuoBoyce", summ)], None, _run("GuoBoyce", summ), None, None, None, {}, 1.25))
+
+
+def test_the_rows_passage_figure_of_a_run_is_copied_and_shown_beside_its_snapshots(tmp_path, slab_report):
+    analysis = tmp_path / "GB-analysis"
+    analysis.mkdir()
+    for figure in ("snapshots.png", "row_passage.png"):
+        (analysis / figure).write_bytes(b"png " + figure.encode())
+    gb = dict(_record("GB1.37", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), analysis_dir=str(analysis))
+    md = slab_report([gb, _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6))])
+    assert "![passage](figures/row_passage-GB1p37.png)" in md and "![snap](figures/snapshots-GB1p37.png)" in md
+    assert (tmp_path / "figures" / "row_passage-GB1p37.png").read_bytes() == b"png row_passage.png"
+    assert "figures/row_passage-SC" not in md          # its analysis folder holds no figure
+    record = next(r for r in json.loads((tmp_path / "validation.json").read_text())["runs"] if r["name"] == "GB1.37")
+    assert record["passage_figure"] == "figures/row_passage-GB1p37.png"   # a later --reuse finds it
 
 
 def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(slab_report):

@@ -514,18 +514,24 @@ def theory_point(th: dict) -> dict | None:
             "parts": {"u_b": e_u, "lambda_V": e_l}}
 
 
-def _copy_snapshot(r: dict, figdir: Path) -> str | None:
-    """Copy a run's analysis snapshots.png into the report's figures; its relative path (for a
-    reused record, its earlier figure if the report folder still holds it)."""
+def _copy_figure(r: dict, figdir: Path, figure: str = "snapshots.png", key: str = "snapshot_figure") -> str | None:
+    """Copy a figure of a run's analysis (snapshots.png by default) into the report's figures;
+    its relative path (for a reused record, its earlier figure ``r[key]`` if the report folder
+    still holds it)."""
     if "analysis_dir" not in r:
-        earlier = r.get("snapshot_figure")
+        earlier = r.get(key)
         return earlier if earlier and (figdir.parent / earlier).is_file() else None
-    snap = Path(r["analysis_dir"]) / "snapshots.png"
-    if not snap.is_file():
+    source = Path(r["analysis_dir"]) / figure
+    if not source.is_file():
         return None
     tag = r["name"].replace(".", "p")
-    shutil.copy(snap, figdir / f"snapshots-{tag}.png")
-    return f"figures/snapshots-{tag}.png"
+    target = f"{Path(figure).stem}-{tag}.png"
+    shutil.copy(source, figdir / target)
+    return f"figures/{target}"
+
+
+def _copy_snapshot(r: dict, figdir: Path) -> str | None:
+    return _copy_figure(r, figdir)
 
 
 def has_mesh_ladder(ps: dict) -> bool:
@@ -551,6 +557,10 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
         rel = _copy_snapshot(r, figdir)
         if rel:
             r["snapshot_figure"] = rel
+    for r in sel.model_rows:
+        rel = _copy_figure(r, figdir, "row_passage.png", "passage_figure")
+        if rel:
+            r["passage_figure"] = rel
     if sel.ladder and has_mesh_ladder(ps):
         fig_error(sel.ladder, th_pt, sel.dem, figdir / "error-vs-runtime.png")
         figs["error"] = "figures/error-vs-runtime.png"
@@ -636,6 +646,9 @@ def section_models(sel: Selection, figs: dict[str, str]) -> list[str]:
     for r in sel.model_rows:
         if r.get("snapshot_figure"):
             L += [f"Snapshots {run_label(r)}: ![snap]({r['snapshot_figure']})", ""]
+        if r.get("passage_figure"):
+            L += [f"Rows' passage {run_label(r)} (void share against time and height; the "
+                  f"passage λ_V): ![passage]({r['passage_figure']})", ""]
     return L
 
 
