@@ -105,6 +105,20 @@ def test_slab_profile_changes_the_bed_and_only_guo_boyces_delta():
                for r in drv.expand(drv.SCENES, "quick", ["ladder", "free"]))
 
 
+def test_srivastava_sundaresan_over_its_own_u_mf_runs_where_a_profile_gives_it():
+    spec = drv.tomllib.loads(drv.SCENES.read_text())
+    own = spec["profile"]["slab"]["Umf_ss"]
+    shared = drv.operating_point(spec, "slab")["Umf"]
+    runs = drv.expand(drv.SCENES, "slab", ["ss125", "ss_own"])
+    by_scene = {tuple(r.scenes): r for r in runs}
+    assert set(by_scene) == {("ss125",), ("ss_own",)}
+    mine, theirs = by_scene[("ss_own",)], by_scene[("ss125",)]
+    assert mine.model == theirs.model == "SrivastavaSundaresan" and mine.U_Umf == theirs.U_Umf == 1.25
+    assert mine.overrides["flow.Umf"] == own != shared == theirs.overrides["flow.Umf"]
+    assert mine.name == theirs.name + f"_Umf{own:g}" and mine.key != theirs.key   # its own case folder
+    assert drv.expand(drv.SCENES, "quick", ["ss_own"]) == []                     # no Umf_ss: no run
+
+
 def test_unknown_profile_stops_with_the_profiles_it_has(capsys, tmp_path):
     rc = drv.main(["--profile", "nosuch", "--runs-dir", str(tmp_path), "--list"])
     assert rc == 2

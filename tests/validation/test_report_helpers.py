@@ -246,6 +246,24 @@ def test_the_rows_passage_figure_of_a_run_is_copied_and_shown_beside_its_snapsho
     assert record["passage_figure"] == "figures/row_passage-GB1p37.png"   # a later --reuse finds it
 
 
+def test_srivastava_sundaresan_over_its_own_u_mf_has_its_own_row_and_label(slab_report):
+    shared = _record("SS", "SrivastavaSundaresan", summary(0.99, 0.99, db=None, per_frame=0.0), U=1.25,
+                     scenes=("ss125",))
+    own = _record("SSown", "SrivastavaSundaresan", summary(0.8, 0.3, per_row=2.5), U=1.25, scenes=("ss_own",))
+    own["overrides"] = {"flow.Umf": 0.0712}
+    gb = _record("GB", "GuoBoyce", summary(0.8, 0.2, per_row=2.2))
+    sel = rep.select([gb, own, shared], SLAB, SLAB_POINT)
+    assert sel.find("SrivastavaSundaresan", 2.0, U=1.25) is shared
+    assert sel.find("SrivastavaSundaresan", 2.0, U=1.25, own_umf=True) is own
+    assert [r["name"] for r in sel.model_rows] == ["SS", "SSown", "GB"]
+    assert rep.run_label(own) == "SrivastavaSundaresan 2 mm U/Umf 1.25 of its own U_mf (0.0712 m/s)"
+    md = slab_report([gb, own, shared])
+    row = next(line for line in md.splitlines() if line.startswith("| SrivastavaSundaresan 2 mm U/Umf 1.25 of its own"))
+    assert "**rows**" in row
+    text = "\n".join(rep._statements(sel.model_rows, None, gb, None, None, None, {}, 1.25))
+    assert "of its own U_mf (0.0712 m/s): verdict **rows**, paper expects **rows** → matches" in text
+
+
 def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(slab_report):
     high = _record("GB16", "GuoBoyce", summary(0.7, 0.3, db=0.016, per_row=2.5), U=1.6,
                    scenes=("flow",))

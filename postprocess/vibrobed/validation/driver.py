@@ -34,7 +34,7 @@ REPO = repo_root()
 SCENES = Path(__file__).resolve().parent / "scenes.toml"
 REPORT_TESTS = REPO / "tests" / "validation" / "test_validation_report.py"
 DONE = ".vibrobed-validate-done"
-ALL_SCENES = ("ladder", "ss125", "free", "frequency", "flow", "fine", "explicit", "dem", "theory")
+ALL_SCENES = ("ladder", "ss125", "ss_own", "free", "frequency", "flow", "fine", "explicit", "dem", "theory")
 _print_lock = threading.Lock()
 
 
@@ -88,6 +88,8 @@ def operating_point(spec: dict, profile: str | None = None) -> dict:
     op["U_Umf"] = float(common.get("flow.U_Umf", op["paper_U_Umf"]))
     op["U_Umf_ss"] = float(ss.get("flow.U_Umf", op["paper_U_Umf_ss"]))
     op["Umf"] = common.get("flow.Umf", "wen-yu")
+    if profile is not None and spec["profile"][profile].get("Umf_ss") is not None:
+        op["Umf_ss"] = float(spec["profile"][profile]["Umf_ss"])   # Srivastava-Sundaresan's own bed
     return op
 
 
@@ -134,6 +136,12 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
             for c in (named[item] if isinstance(item, str) else [float(item)]):
                 if c not in cells:
                     cells.append(c)
+        own_umf = None
+        if "umf_from_profile" in scene:
+            # the model's own U_mf, measured for its bed and given by the profile (none: no run)
+            own_umf = prof.get(scene["umf_from_profile"])
+            if own_umf is None:
+                continue
         vary = scene.get("vary", {})
         points: list[dict[str, object]] = [{}]
         for k, vals in vary.items():
@@ -153,6 +161,8 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                     # the profile's per-model settings, then the scene's per-point ones
                     ov.update(prof.get("model_set", {}).get(model, {}))
                     ov.update(point_overrides(scene, ov))
+                    if own_umf is not None:
+                        ov["flow.Umf"] = float(own_umf)
                     ov["mesh.cell_size"] = f"{_fmt(cell)} mm"
                     ov["time.end_periods"] = periods
                     ov["analysis.spin_up_periods"] = prof["spin_up_periods"]
@@ -163,6 +173,8 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
                             f"_T{_fmt(periods)}")
                     if ov.get("friction.pressure_gradient", "implicit") != "implicit":
                         name += f"_gradPf{ov['friction.pressure_gradient']}"
+                    if own_umf is not None:
+                        name += f"_Umf{_fmt(float(own_umf))}"
                     r = Run(name=name, kind="tfm", overrides=ov, model=model, cell_mm=cell,
                             U_Umf=u, frequency=f, amplitude=a, end_periods=periods)
                     runs.setdefault(name, r).scenes.append(sname)
@@ -176,7 +188,7 @@ def expand(scenes_file: Path, profile: str, wanted: list[str]) -> list[Run]:
             return 0
         return 1 if r.cell_mm > coarsest_extra else 3
 
-    rank = {"ladder": 0, "fine": 0, "free": 1, "frequency": 2, "ss125": 3, "flow": 4}
+    rank = {"ladder": 0, "fine": 0, "free": 1, "frequency": 2, "ss125": 3, "ss_own": 3, "flow": 4}
     order = sorted(runs.values(), key=lambda r: (prio(r), -r.cell_mm,
                                                  min(rank.get(s, 4) for s in r.scenes), r.name))
     return order

@@ -216,6 +216,9 @@ def _operating_point_text(op: dict) -> str:
                 f"{op['paper_U_Umf_ss']:g} at {op['U_Umf_ss']:g}")
         if isinstance(umf, (int, float)):
             text += (f" (U = {op['U_Umf'] * umf:.4f} and {op['U_Umf_ss'] * umf:.4f} m/s)")
+        if op.get("Umf_ss"):
+            text += (f"; Srivastava–Sundaresan also at {op['U_Umf_ss']:g} × the Umf measured for its "
+                     f"own bed, {op['Umf_ss']:g} m/s (U = {op['U_Umf_ss'] * op['Umf_ss']:.4f} m/s)")
         text += "."
     if op.get("note"):
         text += " " + op["note"].strip()
@@ -229,7 +232,13 @@ def run_label(r: dict) -> str:
         extra += " no vibration"
     elif r.get("frequency", 5.0) != 5.0:
         extra += f" {r['frequency']:g} Hz"
+    if OWN_UMF_SCENE in r.get("scenes", []):
+        extra += f" of its own U_mf ({float(r['overrides']['flow.Umf']):g} m/s)"
     return f"{r['model']} {r['cell_mm']:g} mm U/Umf {r['U_Umf']:g}{extra}{reused_mark(r)}"
+
+
+#: the scene of a model run over the U_mf measured for that model's own bed
+OWN_UMF_SCENE = "ss_own"
 
 
 #: marks a run whose record comes from an earlier report (``vibrobed-validate --reuse``)
@@ -424,11 +433,13 @@ class Selection:
     u_ss: float
 
     def find(self, model: str, cell: float, U: float | None = None, f: float = 5.0,
-             A: float = 4.5e-3) -> dict | None:
-        """The finished implicit-grad(P_f) two-fluid run of a model, cell, U/Umf, f and A."""
+             A: float = 4.5e-3, own_umf: bool = False) -> dict | None:
+        """The finished implicit-grad(P_f) two-fluid run of a model, cell, U/Umf, f and A; over
+        the profile's U_mf, or with ``own_umf`` over the model's own (scene OWN_UMF_SCENE)."""
         U = self.u_main if U is None else U
         for r in self.done:
             if (r["kind"] == "tfm" and r["model"] == model and r["cell_mm"] == cell
+                    and (OWN_UMF_SCENE in r["scenes"]) == own_umf
                     and r["overrides"].get("friction.pressure_gradient", "implicit") == "implicit"
                     and abs(r["U_Umf"] - U) < 1e-9 and abs(r["frequency"] - f) < 1e-9
                     and abs(r["amplitude"] - A) < 1e-9):
@@ -477,17 +488,19 @@ def select(runs: list[dict], ps: dict, op: dict) -> Selection:
                     next((r for r in done if r["kind"] == "dem"), None), op["U_Umf"], op["U_Umf_ss"])
     # the frictional-model table: every model at the ladder's finest cell and each finer extra cell
     table_cells = sorted({min(ps["cell_sizes"]), *ps.get("extra_cells", [])}, reverse=True)
-    specs = (("SchaefferAlphaMax", sel.u_main), ("SrivastavaSundaresan", sel.u_ss),
-             ("SrivastavaSundaresan", sel.u_main), ("GuoBoyce", sel.u_main))
-    sel.model_rows = [x for c in table_cells for x in (sel.find(mo, c, U=u) for mo, u in specs) if x]
+    specs = (("SchaefferAlphaMax", sel.u_main, False), ("SrivastavaSundaresan", sel.u_ss, False),
+             ("SrivastavaSundaresan", sel.u_ss, True), ("SrivastavaSundaresan", sel.u_main, False),
+             ("GuoBoyce", sel.u_main, False))
+    sel.model_rows = [x for c in table_cells for x in (sel.find(mo, c, U=u, own_umf=own) for mo, u, own in specs)
+                      if x]
     if not sel.model_rows:          # nothing at the finest sizes yet: the finest that finished
-        for mo, u in specs:
-            x = next((sel.find(mo, c, U=u) for c in sorted(ps["cell_sizes"])
-                      if sel.find(mo, c, U=u)), None)
+        for mo, u, own in specs:
+            x = next((sel.find(mo, c, U=u, own_umf=own) for c in sorted(ps["cell_sizes"])
+                      if sel.find(mo, c, U=u, own_umf=own)), None)
             if x:
                 sel.model_rows.append(x)
     common = [c for c in sorted(table_cells)
-              if all(sel.find(mo, c) for mo, u in specs if u == sel.u_main)]
+              if all(sel.find(mo, c) for mo, u, own in specs if u == sel.u_main and not own)]
     fig_cell = common[0] if common else (sel.model_rows[0]["cell_mm"] if sel.model_rows else None)
     sel.fig_rows = [r for r in sel.model_rows if r["cell_mm"] == fig_cell]
     for c in sorted({r["cell_mm"] for r in done if "free" in r["scenes"]}):
