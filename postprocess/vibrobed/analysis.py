@@ -291,6 +291,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
     passage = RowPassage(RowPassageSettings(replace(settings.detection, gas_threshold=settings.thresholds[0]),
                                                     settings.spin_up, period))
     frames_read = 0
+    voids: list[dict] = []  # every void of the primary threshold after the spin-up (voids.csv)
     progress = tqdm(total=source.count, unit="frame", disable=not settings.progress, desc=name or "frames",
                     leave=False)
     try:
@@ -318,6 +319,9 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
             if statistics:
                 keep = picker.wants(frame)
                 found = statistics[0].push(frame, keep_labels=keep, surface_height=surface)
+                if frame.time >= settings.spin_up:
+                    voids += [{"t": frame.time, "x": x, "y": y, "D": d}
+                              for x, y, d in zip(found.x.tolist(), found.y.tolist(), found.diameter.tolist())]
                 for extra in statistics[1:]:
                     extra.push(frame, surface_height=surface)
                 if keep:
@@ -394,6 +398,8 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
                    for lo, hi, c in zip(primary["histogram"]["edges"][:-1], primary["histogram"]["edges"][1:],
                                         primary["histogram"]["counts"])])
         write_csv(output / "table1.csv", [summary["table1"]])
+        if voids:
+            write_csv(output / "voids.csv", voids)
         plots.bubble_size_histogram(primary["histogram"]["edges"], primary["histogram"]["counts"],
                                     output / "bubble_sizes.png", f"{name} threshold {primary['gas_threshold']:g}")
         summary["figures"].append("bubble_sizes.png")

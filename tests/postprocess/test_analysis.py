@@ -133,6 +133,25 @@ def test_ragged_rows_in_a_heaving_bed_keep_their_spacing_and_their_count(tmp_pat
     assert ragged["bubbles_per_row"]["mean"] > 2.0
 
 
+def test_the_voids_of_every_frame_after_the_spin_up_are_written_with_place_and_size(tmp_path):
+    lattice = Lattice(bed_height=GRID.y1)
+    summary = _analyse(_source(lattice_centres(GRID, lattice)), tmp_path, "bed", bubbles=True)
+    with open(tmp_path / "bed" / "voids.csv") as handle:
+        voids = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(handle)]
+    frames = summary["bubbles"]["bubbles_per_frame"]
+    assert len(voids) == round(frames["mean"] * frames["count"]) and min(v["t"] for v in voids) >= SPIN_UP - 1e-9
+    # one frame's voids are the lattice's discs inside the window, at their centres and size
+    t = TIMES[4 * PER_PERIOD + 3]
+    mine = sorted((v["x"], v["y"]) for v in voids if abs(v["t"] - t) < 1e-9)
+    window = summary["window"]
+    r = lattice.diameter / 2
+    inside = sorted((x, y) for x, y in lattice.centres(t, GRID.x1 - GRID.x0)
+                    if window["y0"] + 2 * GRID.pixel_size < y - r and y + r < window["y1"])
+    assert len(mine) == len(inside) > 0
+    assert np.allclose(mine, inside, atol=GRID.pixel_size)
+    assert all(abs(v["D"] - lattice.diameter) < 2 * GRID.pixel_size for v in voids if abs(v["t"] - t) < 1e-9)
+
+
 def test_phases_in_the_bed_window_exclude_the_freeboard_and_see_the_bubbles(tmp_path):
     # the bed is at 0.6 everywhere outside its bubbles; the freeboard above the heaving surface
     # would read as bubble if the window let it in
