@@ -237,8 +237,14 @@ def test_the_rows_passage_figure_of_a_run_is_copied_and_shown_beside_its_snapsho
     analysis.mkdir()
     for figure in ("snapshots.png", "row_passage.png"):
         (analysis / figure).write_bytes(b"png " + figure.encode())
-    gb = dict(_record("GB1.37", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), analysis_dir=str(analysis))
-    md = slab_report([gb, _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6))])
+    with_voids = summary(0.8, 0.2, per_row=2.2)
+    with_voids["row_passage"] = {"band": [0.04, 0.09], "lambda_v": 0.075, "period_over_T": 1.0}
+    gb = dict(_record("GB1.37", "GuoBoyce", with_voids), analysis_dir=str(analysis))
+    packed = dict(_record("SS", "SrivastavaSundaresan", summary(0.99, 0.99, db=None, per_frame=0.0)),
+                  analysis_dir=str(analysis))
+    packed["summary"]["row_passage"] = {"band": None, "lambda_v": None, "why": "no void pixel in any frame"}
+    md = slab_report([gb, _record("SC", "SchaefferAlphaMax", summary(0.5, 0.6)), packed])
+    assert "figures/row_passage-SS" not in md          # no void anywhere: no picture
     assert "![passage](figures/row_passage-GB1p37.png)" in md and "![snap](figures/snapshots-GB1p37.png)" in md
     assert (tmp_path / "figures" / "row_passage-GB1p37.png").read_bytes() == b"png row_passage.png"
     assert "figures/row_passage-SC" not in md          # its analysis folder holds no figure

@@ -571,6 +571,8 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
         if rel:
             r["snapshot_figure"] = rel
     for r in sel.model_rows:
+        if "analysis_dir" in r and ((r.get("summary") or {}).get("row_passage") or {}).get("band") is None:
+            continue                   # no void in any frame: an empty picture
         rel = _copy_figure(r, figdir, "row_passage.png", "passage_figure")
         if rel:
             r["passage_figure"] = rel
