@@ -543,10 +543,6 @@ def _copy_figure(r: dict, figdir: Path, figure: str = "snapshots.png", key: str 
     return f"figures/{target}"
 
 
-def _copy_snapshot(r: dict, figdir: Path) -> str | None:
-    return _copy_figure(r, figdir)
-
-
 def has_mesh_ladder(ps: dict) -> bool:
     """Error against run time needs a ladder of meshes; a one-mesh profile (slab) has none."""
     return len(ps["cell_sizes"]) >= 2
@@ -567,7 +563,7 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
     if freq:
         figs["frequency"] = "figures/validation-frequency.png"
     for r in sel.model_rows + [x for x in (sel.free, sel.dem) if x]:
-        rel = _copy_snapshot(r, figdir)
+        rel = _copy_figure(r, figdir)
         if rel:
             r["snapshot_figure"] = rel
     for r in sel.model_rows:
@@ -791,7 +787,7 @@ def section_explicit(sel: Selection, figdir: Path) -> list[str]:
         base = sel.find(r["model"], r["cell_mm"])
         L += [_explicit_row(lab, x) for lab, x in (("implicit (pPrime ∇α)", base), ("explicit", r))
               if x is not None]
-        rel = _copy_snapshot(r, figdir)
+        rel = _copy_figure(r, figdir)
         if rel:
             L += ["", f"Snapshots, explicit ∇P_f: ![snap]({rel})"]
     return L + [""]
