@@ -46,6 +46,7 @@ from .frames import (ROW_BAND, SLOSHING_MODES, BedWindowSettings, Frame, PixelGr
                      bed_window, lateral_profile, row_band, surface_mode_amplitudes)
 from .gasbudget import PhaseFractions
 from .pattern import PatternAutocorrelation
+from .provenance import analysis_stamp
 from .report import SUMMARY_NAME, write_csv, write_json
 from .rowbirth import RowBirth, RowBirthSettings
 from .rowpassage import RowPassage, RowPassageSettings
@@ -342,6 +343,7 @@ def run_analysis(source: FrameSource, settings: AnalysisSettings, output: Path, 
         "parameters": {**settings.extra_parameters, "frequency": settings.frequency, "spin_up": settings.spin_up,
                        "eps_s": settings.eps_s},
         "figures": [],
+        "code": analysis_stamp(),          # which analysis made these numbers
     }
     if first is not None:
         write_csv(output / "bed_surface.csv",

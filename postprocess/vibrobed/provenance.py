@@ -27,6 +27,10 @@ CODE_PATHS = ("applications/solvers", "src", "cases/vibrobed_cases", "postproces
 WRITER_PATHS = ("postprocess/vibrobed/validation/", "postprocess/vibrobed/stability/table.py",
                 "postprocess/vibrobed/provenance.py")
 
+#: The code that makes a run's fields (solver, models, case generator).  A run analysed again
+#: later stands for the analysis commit as long as none of these changed in between.
+RUN_PATHS = ("applications/solvers", "src", "cases/vibrobed_cases")
+
 _MARKER = re.compile(r"<!-- vibrobed-report commit=([0-9a-f]{7,40})(?: [^>]*)? -->")
 _WRITTEN = re.compile(r"<!-- vibrobed-report [^>]*\bwritten=([0-9a-f]{7,40})")
 _BANNER = re.compile(r"^> \*\*Out of date since ([0-9a-f]{7,40})\*\*.*?Figures out of date: (.+)$",
@@ -60,6 +64,31 @@ def oldest_commit(commits: list[str], repo: Path | None = None) -> str:
         if all(_git("merge-base", "--is-ancestor", c, d, repo=repo).returncode == 0 for d in unique):
             return c
     return unique[0]
+
+
+def analysis_stamp(repo: Path | None = None) -> dict[str, object]:
+    """What an analysis records about the code that made it: HEAD and how many code files had
+    uncommitted changes (such an analysis stands for no commit)."""
+    try:
+        return {"commit": head_commit(repo), "uncommitted": len(uncommitted_code(repo))}
+    except OSError:                          # no git on this machine
+        return {"commit": "unknown", "uncommitted": 0}
+
+
+def effective_commit(run_commit: str | None, analysis: dict | None, repo: Path | None = None) -> str:
+    """The commit a run's numbers stand for.  A run is analysed in its own Allrun, at the commit
+    it ran; analysed again later (``analysis``, an analysis_stamp) it stands for that later
+    commit when the analysis was made on a clean tree, descends from the run's commit, and no
+    solver, model or case-generator file changed in between.  Otherwise: the run's commit."""
+    run_commit = run_commit or "unknown"
+    later = (analysis or {}).get("commit")
+    if (run_commit == "unknown" or not later or later in ("unknown", run_commit)
+            or (analysis or {}).get("uncommitted")):
+        return run_commit
+    if _git("merge-base", "--is-ancestor", run_commit, later, repo=repo).returncode != 0:
+        return run_commit
+    proc = _git("diff", "--name-only", run_commit, later, "--", *RUN_PATHS, repo=repo)
+    return later if proc.returncode == 0 and not proc.stdout.strip() else run_commit
 
 
 def provenance_line(repo: Path | None = None, commit: str | None = None) -> str:

@@ -148,6 +148,9 @@ def test_the_voids_of_every_frame_after_the_spin_up_are_written_with_place_and_s
     inside = sorted((x, y) for x, y in lattice.centres(t, GRID.x1 - GRID.x0)
                     if window["y0"] + 2 * GRID.pixel_size < y - r and y + r < window["y1"])
     assert len(mine) == len(inside) > 0
+    # the summary names the analysis code that made it, so a later re-analysis is traceable
+    from vibrobed.provenance import head_commit
+    assert summary["code"]["commit"] == head_commit() and summary["code"]["uncommitted"] >= 0
     assert np.allclose(mine, inside, atol=GRID.pixel_size)
     assert all(abs(v["D"] - lattice.diameter) < 2 * GRID.pixel_size for v in voids if abs(v["t"] - t) < 1e-9)
 

@@ -141,3 +141,35 @@ def test_writer_changes_before_the_report_was_written_are_applied(tmp_path):
     (repo / "src" / "model.C").write_text("b\n")          # what the runs computed changes
     _git(repo, "commit", "-qam", "model")
     assert provenance.report_state(report, repo).changed == ["src/model.C"]
+
+
+def test_a_run_analysed_again_stands_for_the_later_analysis_unless_its_solver_changed(tmp_path):
+    """Run at c0; the analysis changes in c1 and the run is analysed again at c1: its numbers are
+    those of c1. A solver change between c0 and the later analysis, or an analysis made on an
+    uncommitted tree, leaves the run at c0."""
+    repo = tmp_path / "repo"
+    analysis = repo / "postprocess" / "vibrobed"
+    analysis.mkdir(parents=True)
+    (repo / "src").mkdir()
+    _git(repo, "init", "-q")
+    (analysis / "analysis.py").write_text("a\n")
+    (repo / "src" / "model.C").write_text("a\n")
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "run")
+    run = _git(repo, "rev-parse", "HEAD")
+    (analysis / "analysis.py").write_text("b\n")
+    _git(repo, "commit", "-qam", "analysis")
+    later = _git(repo, "rev-parse", "HEAD")
+    stamp = provenance.analysis_stamp(repo)
+    assert stamp == {"commit": later, "uncommitted": 0}
+    assert provenance.effective_commit(run, stamp, repo) == later
+    assert provenance.effective_commit(run, None, repo) == run            # never analysed again
+    assert provenance.effective_commit(run, dict(stamp, uncommitted=1), repo) == run
+    assert provenance.effective_commit(later, {"commit": run}, repo) == later   # older analysis
+    assert provenance.effective_commit(None, stamp, repo) == "unknown"
+    (repo / "src" / "model.C").write_text("b\n")                            # the solver changes
+    _git(repo, "commit", "-qam", "solver")
+    newest = {"commit": _git(repo, "rev-parse", "HEAD"), "uncommitted": 0}
+    assert provenance.effective_commit(run, newest, repo) == run
+    (analysis / "analysis.py").write_text("c\n")
+    assert provenance.analysis_stamp(repo)["uncommitted"] == 1

@@ -318,6 +318,8 @@ def collect(run: Run, runs_dir: Path, alpha_mf: float | None = None) -> dict:
     rec["case_hash"] = h.hexdigest()[:16]
     summ = case / "analysis" / "summary.json"
     rec["summary"] = json.loads(summ.read_text()) if summ.is_file() else None
+    # the analysis may be newer than the run (`vibrobed analyse` again on the same fields)
+    rec["analysis"] = (rec["summary"] or {}).get("code")
     rec["analysis_dir"] = str(case / "analysis")
     rec["gas_budget"] = run_gas_budget(case, rec["summary"], alpha_mf) if run.kind == "tfm" else None
     return rec

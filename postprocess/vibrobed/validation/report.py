@@ -25,7 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..foamenv import repo_root
-from ..provenance import WRITER_PATHS, code_changed_since, oldest_commit, out_of_date_banner, provenance_line
+from ..provenance import (WRITER_PATHS, code_changed_since, effective_commit, oldest_commit,
+                          out_of_date_banner, provenance_line)
 from ..structuremap import MIN_BUBBLES_PER_ROW, MIN_CONTRAST
 from ..theory import PAPER_TABLE1
 
@@ -585,8 +586,10 @@ def _dr(m: dict) -> float | None:
 
 
 def runs_commit(runs: list[dict]) -> str:
-    """The oldest commit the finished runs were made from ("unknown" if one did not record it)."""
-    return oldest_commit([r.get("commit") or "" for r in runs if r["done"]])
+    """The oldest commit the finished runs stand for ("unknown" if one did not record it): each
+    run's own commit, or that of its later analysis when only the analysis changed since."""
+    return oldest_commit([effective_commit(r.get("commit"), r.get("analysis"))
+                          for r in runs if r["done"]])
 
 
 def section_header(prof: str, ps: dict, op: dict, mach: dict, cmd: str, commit: str) -> list[str]:
