@@ -270,7 +270,7 @@ def test_srivastava_sundaresan_over_its_own_u_mf_has_its_own_row_and_label(slab_
     assert "of its own U_mf (0.0712 m/s): verdict **rows**, paper expects **rows** → matches" in text
 
 
-def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(slab_report):
+def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(slab_report, tmp_path):
     high = _record("GB16", "GuoBoyce", summary(0.7, 0.3, db=0.016, per_row=2.5), U=1.6,
                    scenes=("flow",))
     low = dict(_record("GB12", "GuoBoyce", None, U=1.2, scenes=("flow",)), done=False)
@@ -281,6 +281,9 @@ def test_the_flow_window_lists_its_points_the_main_run_and_what_did_not_finish(s
     assert [row.split("|")[1].strip() for row in rows] == ["1.37", "1.6"]
     assert "16.0" in rows[1] and "**rows**" in rows[1]
     assert "Not finished for this report: U/Umf 1.2 (`GB12`)" in section
+    # two finished points: the window is drawn and linked under its table
+    assert "![gas-flow window](figures/validation-flow.png)" in section
+    assert (tmp_path / "figures" / "validation-flow.png").stat().st_size > 0
     assert rep.section_flow(rep.select(runs[:1], SLAB, SLAB_POINT)) == []
 
 

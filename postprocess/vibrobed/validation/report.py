@@ -331,6 +331,53 @@ def fig_frequency(runs: list[dict], th: dict, path: Path, primary_cell: float,
     return out
 
 
+def flow_points(sel: "Selection") -> list[dict]:
+    """The gas-flow window's finished runs and the main Guo-Boyce run, by U/Umf (none: [])."""
+    points = [r for r in sel.runs if "flow" in r["scenes"]]
+    if not points:
+        return []
+    rows = [r for r in points if r["done"]]
+    main = sel.find("GuoBoyce", points[0]["cell_mm"])
+    if main is not None and main not in rows:
+        rows.append(main)
+    return sorted(rows, key=lambda r: r["U_Umf"])
+
+
+def fig_flow(rows: list[dict], path: Path) -> None:
+    """r(2T), r(T) and D_b (two gas fractions) against U/Umf; the runs with rows filled."""
+    u = [r["U_Umf"] for r in rows]
+    rows_at = [r["verdict"] == "rows" for r in rows]
+    fig, (ax_r, ax_d) = plt.subplots(1, 2, figsize=(10, 3.8))
+
+    def series(ax, y, fmt, colour, label):
+        y = [math.nan if v is None else v for v in y]
+        ax.plot(u, y, fmt, color=colour, label=label, mfc="none")
+        filled = [(x, v) for x, v, ok in zip(u, y, rows_at) if ok]
+        if filled:
+            ax.plot(*zip(*filled), fmt[0], color=colour)
+
+    series(ax_r, [r["m"]["r2T"] for r in rows], "o-", "C0", "r(2T)")
+    series(ax_r, [r["m"]["r1T"] for r in rows], "s--", "C1", "r(T)")
+    ax_r.set_ylabel("correlation coefficient (bed window)")
+    ax_r.set_title("structure (filled: rows by the criterion)", fontsize=9)
+    series(ax_d, [1e3 * v if v else None for v in (r["m"].get("D_b_at_0.8") for r in rows)],
+           "o-", "C2", "D_b, gas fraction 0.8")
+    series(ax_d, [1e3 * v if v else None for v in (r["m"].get("D_b_at_0.7") for r in rows)],
+           "s--", "C3", "D_b, gas fraction 0.7")
+    d, sd = 1e3 * EXPERIMENT["D_b"], 1e3 * EXPERIMENT["D_b_sd"]
+    ax_d.axhspan(d - sd, d + sd, color="0.85", label=f"experiment {d:.0f} ± {sd:.0f} mm")
+    ax_d.set_ylabel("bubble diameter D_b [mm]")
+    ax_d.set_title("bubble size", fontsize=9)
+    for ax in (ax_r, ax_d):
+        ax.axvline(1.37, color="k", lw=0.8, ls=":")
+        ax.set_xlabel("U/Umf (dotted: the paper's 1.37)")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"gas-flow window (GuoBoyce, {rows[0]['cell_mm']:g} mm, 5 Hz, 4.5 mm)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def fig_fig4b(pairs: list[tuple[dict, dict]], path: Path) -> None:
     fig, ax = plt.subplots(figsize=(6, 3.8))
     labels, r2, r1 = [], [], []
@@ -563,6 +610,10 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
     freq = fig_frequency(sel.freq_runs, th, figdir / "validation-frequency.png", fcell, sel.u_main)
     if freq:
         figs["frequency"] = "figures/validation-frequency.png"
+    flow = flow_points(sel)
+    if len(flow) >= 2:
+        fig_flow(flow, figdir / "validation-flow.png")
+        figs["flow"] = "figures/validation-flow.png"
     for r in sel.model_rows + [x for x in (sel.free, sel.dem) if x]:
         rel = _copy_figure(r, figdir)
         if rel:
@@ -735,21 +786,18 @@ def section_frequency(sel: Selection, freq: dict | None, figs: dict[str, str]) -
     return L
 
 
-def section_flow(sel: Selection) -> list[str]:
+def section_flow(sel: Selection, figs: dict[str, str] | None = None) -> list[str]:
     """The gas-flow window: the Guo-Boyce bed at the scene's U/Umf points and at the main one."""
     points = [r for r in sel.runs if "flow" in r["scenes"]]
     if not points:
         return []
     cell = points[0]["cell_mm"]
-    rows = [r for r in points if r["done"]]
-    main = sel.find("GuoBoyce", cell)
-    if main is not None and main not in rows:
-        rows.append(main)
+    rows = flow_points(sel)
     L = [f"## 3a. Gas-flow window (Guo–Boyce, {cell:g} mm, 5 Hz, 4.5 mm)", "",
          "| U/Umf | r(2T) | r(T) | r(2T)−r(T) | verdict | D_b mm | u_b m/s | λ_H mm | "
          "λ_V mm (map / passage) | bubbles/row | bubbles/frame | wall s |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in sorted(rows, key=lambda r: r["U_Umf"]):
+    for r in rows:
         m = r["m"]
         L.append(f"| {r['U_Umf']:g}{reused_mark(r)} | {_f(m['r2T'], 1, 3, sd=m['r2T_sd'])} | "
                  f"{_f(m['r1T'], 1, 3)} | {_f(_dr(m), 1, 3)} | **{r['verdict']}** | "
@@ -758,6 +806,8 @@ def section_flow(sel: Selection) -> list[str]:
                  f"{_f(m['per_row'], 1, 1)} | {_f(m['per_frame'], 1, 1)} | "
                  f"{_f(r.get('clock_s'), 1, 0)} |")
     L.append("")
+    if (figs or {}).get("flow"):
+        L += [f"![gas-flow window]({figs['flow']})", ""]
     missing = sorted((r for r in points if not r["done"]), key=lambda r: r["U_Umf"])
     if missing:
         L += ["Not finished for this report: " + ", ".join(
@@ -936,7 +986,7 @@ def write(data: dict, report_dir: Path, runs_dir: Path) -> None:
     L += section_gas_budget(sel, op)
     L += section_free(sel, figs)
     L += section_frequency(sel, freq, figs)
-    L += section_flow(sel)
+    L += section_flow(sel, figs)
     L += section_explicit(sel, figdir)
     L += section_dem(sel.dem, cmd)
     L += section_theory(th)
