@@ -343,8 +343,9 @@ def flow_points(sel: "Selection") -> list[dict]:
     return sorted(rows, key=lambda r: r["U_Umf"])
 
 
-def fig_flow(rows: list[dict], path: Path) -> None:
-    """r(2T), r(T) and D_b (two gas fractions) against U/Umf; the runs with rows filled."""
+def fig_flow(rows: list[dict], path: Path, u_main: float = 1.37) -> None:
+    """r(2T), r(T) and D_b (two gas fractions) against U/Umf; the runs with rows filled, the
+    report's main U/Umf dotted."""
     u = [r["U_Umf"] for r in rows]
     rows_at = [r["verdict"] == "rows" for r in rows]
     fig, (ax_r, ax_d) = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -369,8 +370,8 @@ def fig_flow(rows: list[dict], path: Path) -> None:
     ax_d.set_ylabel("bubble diameter D_b [mm]")
     ax_d.set_title("bubble size", fontsize=9)
     for ax in (ax_r, ax_d):
-        ax.axvline(1.37, color="k", lw=0.8, ls=":")
-        ax.set_xlabel("U/Umf (dotted: the paper's 1.37)")
+        ax.axvline(u_main, color="k", lw=0.8, ls=":")
+        ax.set_xlabel(f"U/Umf (dotted: the main runs' {u_main:g})")
         ax.legend(fontsize=7)
     fig.suptitle(f"gas-flow window (GuoBoyce, {rows[0]['cell_mm']:g} mm, 5 Hz, 4.5 mm)", fontsize=10)
     fig.tight_layout()
@@ -612,7 +613,7 @@ def draw_figures(sel: Selection, th: dict, th_pt: dict | None, ps: dict,
         figs["frequency"] = "figures/validation-frequency.png"
     flow = flow_points(sel)
     if len(flow) >= 2:
-        fig_flow(flow, figdir / "validation-flow.png")
+        fig_flow(flow, figdir / "validation-flow.png", sel.u_main)
         figs["flow"] = "figures/validation-flow.png"
     for r in sel.model_rows + [x for x in (sel.free, sel.dem) if x]:
         rel = _copy_figure(r, figdir)
