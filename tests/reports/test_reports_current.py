@@ -112,20 +112,26 @@ def test_a_report_of_runs_from_several_commits_names_the_oldest(tmp_path):
     assert provenance.report_state(report, repo).changed == ["src/model.C"]
 
 
-def test_writer_changes_before_the_report_was_written_are_applied(tmp_path):
-    """Runs at c0; the report writer changes in c1; the report written at c1 is current. A solver
-    change, or a writer change after the report was written, still makes it stale."""
+def _repo_with(tmp_path: Path, code: str) -> tuple[Path, Path, str]:
+    """A scratch repository holding ``code`` (a path under the repo) and src/model.C, both "a",
+    in one commit: the repository, the code file and that commit."""
     repo = tmp_path / "repo"
-    writer = repo / "postprocess" / "vibrobed" / "validation"
-    writer.mkdir(parents=True)
+    code_file = repo / code
+    code_file.parent.mkdir(parents=True)
     (repo / "src").mkdir()
     _git(repo, "init", "-q")
-    (writer / "report.py").write_text("a\n")
+    code_file.write_text("a\n")
     (repo / "src" / "model.C").write_text("a\n")
     _git(repo, "add", ".")
     _git(repo, "commit", "-qm", "runs")
-    runs = _git(repo, "rev-parse", "HEAD")
-    (writer / "report.py").write_text("b\n")
+    return repo, code_file, _git(repo, "rev-parse", "HEAD")
+
+
+def test_writer_changes_before_the_report_was_written_are_applied(tmp_path):
+    """Runs at c0; the report writer changes in c1; the report written at c1 is current. A solver
+    change, or a writer change after the report was written, still makes it stale."""
+    repo, writer, runs = _repo_with(tmp_path, "postprocess/vibrobed/validation/report.py")
+    writer.write_text("b\n")
     _git(repo, "commit", "-qam", "writer")
     report = repo / "r.md"
     report.write_text("# R\n" + provenance.provenance_line(repo, commit=runs) + "\n")
@@ -133,7 +139,7 @@ def test_writer_changes_before_the_report_was_written_are_applied(tmp_path):
     _git(repo, "add", ".")
     _git(repo, "commit", "-qm", "report")
     assert provenance.report_state(report, repo).current
-    (writer / "report.py").write_text("c\n")              # the writer changes again
+    writer.write_text("c\n")                              # the writer changes again
     _git(repo, "commit", "-qam", "writer 2")
     assert not provenance.report_state(report, repo).current
     _git(repo, "revert", "--no-edit", "HEAD")
@@ -147,17 +153,8 @@ def test_a_run_analysed_again_stands_for_the_later_analysis_unless_its_solver_ch
     """Run at c0; the analysis changes in c1 and the run is analysed again at c1: its numbers are
     those of c1. A solver change between c0 and the later analysis, or an analysis made on an
     uncommitted tree, leaves the run at c0."""
-    repo = tmp_path / "repo"
-    analysis = repo / "postprocess" / "vibrobed"
-    analysis.mkdir(parents=True)
-    (repo / "src").mkdir()
-    _git(repo, "init", "-q")
-    (analysis / "analysis.py").write_text("a\n")
-    (repo / "src" / "model.C").write_text("a\n")
-    _git(repo, "add", ".")
-    _git(repo, "commit", "-qm", "run")
-    run = _git(repo, "rev-parse", "HEAD")
-    (analysis / "analysis.py").write_text("b\n")
+    repo, analysis, run = _repo_with(tmp_path, "postprocess/vibrobed/analysis.py")
+    analysis.write_text("b\n")
     _git(repo, "commit", "-qam", "analysis")
     later = _git(repo, "rev-parse", "HEAD")
     stamp = provenance.analysis_stamp(repo)
@@ -171,5 +168,5 @@ def test_a_run_analysed_again_stands_for_the_later_analysis_unless_its_solver_ch
     _git(repo, "commit", "-qam", "solver")
     newest = {"commit": _git(repo, "rev-parse", "HEAD"), "uncommitted": 0}
     assert provenance.effective_commit(run, newest, repo) == run
-    (analysis / "analysis.py").write_text("c\n")
+    analysis.write_text("c\n")
     assert provenance.analysis_stamp(repo)["uncommitted"] == 1
