@@ -61,7 +61,7 @@ def test_lattice_slab_is_the_validation_slab_case_on_two_ranks():
     # the tutorial that shows the two-fluid lattice is the Guo-Boyce run of the validation's
     # slab profile (docs/reports/slab/validation.md), every parameter but the title and ranks
     from vibrobed.validation import driver as drv
-    run = next(r for r in drv.expand(drv.SCENES, "slab", ["ladder"]) if r.model == "GuoBoyce")
+    run = next(r for r in drv.expand(drv.SCENES, "slab", ["ladder"]) if r.model == "GuoBoyce" and r.cell_mm == 2.0)
     base = REPO / drv.tomllib.loads(drv.SCENES.read_text())["base"]
     ref = load(base, [f"{k}={drv.json.dumps(v)}" for k, v in run.overrides.items()])
     tut = load(TUTORIALS / "latticeSlab" / "params.toml")

@@ -51,6 +51,17 @@ def test_error_against_experiment():
     assert e == pytest.approx((0.2 + abs(0.3 - 0.31) / 0.31 + abs(0.06 - 0.062) / 0.062) / 4)
 
 
+def test_the_error_takes_the_rows_passage_spacing_where_there_is_one():
+    # one frame's row step reads 25 mm (a row and the void trailing it); the passage 75 mm
+    m = rep.metrics({**summary(0.8, 0.2), "row_passage": {"lambda_v": 0.075, "period_over_T": 1.0}})
+    m["lambda_V"] = 0.025
+    _, parts = rep.error_vs(rep.error_metrics(m), rep.EXPERIMENT)
+    assert parts["lambda_V"] == pytest.approx(0.013 / 0.062)
+    assert m["lambda_V"] == 0.025                          # the run's own metrics stay as read
+    without = rep.metrics(summary(0.8, 0.2))               # no passage: the frame's step
+    assert rep.error_metrics(without)["lambda_V"] == pytest.approx(0.06)
+
+
 def test_missing_quantity_counts_full_error():
     m = rep.metrics(summary(0.5, 0.5, db=None))
     assert rep.rel_err(m["D_b"], 0.02) == 1.0
@@ -134,6 +145,19 @@ def test_a_one_mesh_profile_writes_its_bed_and_no_error_report(tmp_path, slab_re
     assert "bin/vibrobed-validate --profile slab" in md
     assert not (tmp_path / "error-vs-runtime.md").exists()
     assert "**rows**" in md                               # the Guo-Boyce record meets the criterion
+
+
+def test_a_ladder_profile_writes_the_error_report_with_its_bed_and_sharing(tmp_path, slab_report):
+    coarse = {**_record("GB4", "GuoBoyce", summary(0.9, 0.9, db=None, per_frame=0.0)),
+              "cell_mm": 4.0, "cpu_s": 50.0, "clock_s": 100.0}
+    fine = {**_record("GB2", "GuoBoyce", summary(0.8, 0.2, per_row=2.2)), "cpu_s": 400.0, "clock_s": 440.0}
+    slab_report([coarse, fine], ps={"cell_sizes": [4.0, 2.0], "bed_text": "thin-3D slab 0.20 m wide"})
+    ev = (tmp_path / "error-vs-runtime.md").read_text()
+    assert "thin-3D slab 0.20 m wide" in ev
+    assert "median clock/CPU ratio of these runs is 2.0 (1.1–2.0)" in ev
+    row4 = next(line for line in ev.splitlines() if line.startswith("| GuoBoyce | 4 |"))
+    assert "no bubbles" in row4 and "| ref |" not in row4
+    assert "| GuoBoyce | 2 |" in ev and "| ref |" in ev
 
 
 def test_bubble_count_at_the_other_thresholds_is_stated_but_the_verdict_keeps_its_own():
