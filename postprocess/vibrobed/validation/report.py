@@ -1155,7 +1155,7 @@ def _recommendation(ladder: list[dict], ps: dict) -> list[str]:
     R.append("Measured cost (median over models, 1 rank): "
              + ", ".join(f"{c:g} mm: {cost[c]:.0f} s wall ({cpu_med.get(c, float('nan')):.0f} s CPU)"
                          " per simulated second" for c in sorted(cost, reverse=True))
-             + ". Wall time is CPU time × the machine's sharing factor (≈ 1–4 here).")
+             + ". Wall time is CPU time × the share of a core a run had (the header's clock/CPU ratio).")
     steps: dict[float, list[float]] = {}
     for r in ladder:
         if r.get("time_steps") and r.get("sim_time_s"):
