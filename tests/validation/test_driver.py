@@ -92,7 +92,10 @@ def test_slab_profile_changes_the_bed_and_only_guo_boyces_delta():
     # the profile's set table reaches every run; its per-model table only the named model
     runs = drv.expand(drv.SCENES, "slab", ["ladder", "free", "ss125"])
     assert {r.model for r in runs} == {"SchaefferAlphaMax", "SrivastavaSundaresan", "GuoBoyce"}
-    assert all(r.overrides["bed.geometry"] == "3D" and r.cell_mm == 2.0 for r in runs)
+    assert all(r.overrides["bed.geometry"] == "3D" for r in runs)
+    # the ladder's 4 and 3 mm rungs feed only the error report; every other scene runs at 2 mm
+    assert {r.cell_mm for r in runs if "ladder" in r.scenes} == {4.0, 3.0, 2.0}
+    assert all(r.cell_mm == 2.0 for r in runs if "ladder" not in r.scenes)
     for r in runs:
         has_delta = "friction.coefficients.delta" in r.overrides
         assert has_delta == (r.model == "GuoBoyce")
