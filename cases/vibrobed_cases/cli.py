@@ -43,6 +43,14 @@ def _summary(params: Params) -> str:
     else:
         method = [f"  variant       {r['variant']}  ({v['run']['application']}, "
                   f"{v['friction']['model']}, {v['run']['ranks']} rank(s))"]
+        num, seed = v["numerics"], v["perturbation"]
+        momentum = "on faces" if num["face_momentum"] else "cell-centred"
+        limit = (f"where both phases > {num['ur_courant_min_alpha']:g}"
+                 if num["ur_courant_min_alpha"] > 0 else "on every face")
+        bed = (f"alpha_init +- {seed['alpha_amplitude']:g} (seed {seed['seed']})"
+               if seed["alpha_amplitude"] > 0 else "uniform")
+        method.append(f"  numerics      momentum {momentum}, relative-velocity Courant limit "
+                      f"{limit}; initial bed {bed}")
     return "\n".join([
         *method,
         f"  Umf           {r['Umf']:.4g} m/s ({r['Umf_source']}), U = {r['U_Umf']:.4g} Umf "

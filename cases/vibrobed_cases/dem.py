@@ -102,11 +102,18 @@ def check(v: dict[str, dict[str, Any]], problems: list[str], cell: float | None)
                         "dem.settling_time")
 
 
-def finish(v: dict[str, dict[str, Any]], warnings: list[str]) -> None:
-    """Drop a [dem] section a two-fluid case does not use (with a warning)."""
+def finish(v: dict[str, dict[str, Any]], warnings: list[str],
+           given: frozenset[str] = frozenset()) -> None:
+    """Drop the section the other method does not use: [dem] from a two-fluid case, the
+    two-fluid [numerics] from a CFD-DEM one (with a warning when the file ``given`` held it)."""
     if not is_dem(v) and "dem" in v:
         del v["dem"]
         warnings.append("dem: ignored (case.solver = 'tfm'); it applies to 'cfd-dem' only")
+    if is_dem(v) and "numerics" in v:
+        del v["numerics"]
+        if "numerics" in given:
+            warnings.append("numerics: ignored (case.solver = 'cfd-dem'); it applies to the "
+                            "two-fluid solver only")
     if is_dem(v):
         if v["run"]["application"] != "vibratedTwoPhaseEulerFoam":
             warnings.append("run.application: ignored for case.solver = 'cfd-dem' "

@@ -19,9 +19,9 @@ from typing import Any
 
 from vibrobed import theory
 
-from . import dem, shaker
+from . import dem, perturbation, shaker
 from .schema import (FRICTION_MODELS, FRICTION_OPTIONAL, FRICTION_WORD_COEFFS, SCHEMA, Key,
-                     defaults)
+                     defaults, fill_solver_defaults)
 
 
 class ParamError(ValueError):
@@ -161,6 +161,7 @@ def validate(raw: dict[str, Any], source: str = "") -> tuple[dict[str, dict[str,
             if checked is not None:
                 target[kname] = checked
     if not problems:
+        fill_solver_defaults(values)
         _check_consistency(values, problems)
     if problems:
         raise ParamError(problems, source)
@@ -382,6 +383,12 @@ def resolve(v: dict[str, dict[str, Any]]) -> dict[str, Any]:
         "inlet_oscillation": None,
         "variant": _variant(vib["amplitude"] > 0, osc is not None and osc["amplitude"] > 0),
     }
+    seeded = v.get("perturbation")
+    if seeded is not None and (seeded["alpha_amplitude"] or 0) > 0:
+        # the seeded bed holds what its cells hold (the noise's mean is not exactly zero)
+        cell_volume = bed["width"] / nx * bed["height"] / ny * bed["thickness"] / nz
+        res["solids_mass"] = float(p["rho_p"] * cell_volume
+                                   * perturbation.initial_alpha(v, res).sum())
     # an oscillation of zero amplitude is a steady inlet at the mean (no sine entries)
     if osc is not None and osc["amplitude"] > 0:
         freq = osc["frequency"] if osc["frequency"] is not None else vib["frequency"]
@@ -427,7 +434,7 @@ def from_raw(raw: dict[str, Any], overrides: list[str] | None = None, source: st
         # the file's title may name a value an override replaced ("5 Hz" run at 5.5 Hz): say so
         settings = ", ".join(f"{k}={get_dotted(values, k)!r}" for k in dict.fromkeys(changed))
         values["case"]["title"] = f"{values['case']['title']} [set: {settings}]"
-    dem.finish(values, warnings)
+    dem.finish(values, warnings, frozenset(raw))
     problems: list[str] = []
     end_time = values["time"]["end_periods"] / values["vibration"]["frequency"]
     files, table = shaker.load(values, Path(base_dir) if base_dir is not None else None,

@@ -160,8 +160,9 @@ SCHEMA: dict[str, Section] = {
                                  "grad(P_f))", choices=("implicit", "explicit")),
     }),
     "mesh": Section(doc="uniform hexahedral mesh", keys={
-        "cell_size": Key((str, int, float), "4 mm",
-                         "cell size: a number in m, or a string '<x> mm' or '<x> d_p'"),
+        "cell_size": Key((str, int, float), "2 mm",
+                         "cell size: a number in m, or a string '<x> mm' or '<x> d_p' (2 mm: the "
+                         "coarsest on which the paper's bed bubbles at 1.4 U_mf)"),
         "min_cells": Key((int,), 4, "fewest cells allowed across the bed height h0 and the width",
                          "-", min=1),
     }),
@@ -229,15 +230,15 @@ SCHEMA: dict[str, Section] = {
                                "(post/stress/stress_*.vtp) and contact-force dumps "
                                "(post/contacts/contacts_*.vtk) at the frame interval"),
     }),
-    "numerics": Section(optional=True, absent="left out, the solver's upstream formulation and "
-                        "time-step limits", doc="two-fluid discretisation choices "
-                        "(vibratedTwoPhaseEulerFoam)", keys={
-        "face_momentum": Key((bool,), False, "PIMPLE faceMomentum: momentum on faces (removes the "
+    "numerics": Section(doc="two-fluid discretisation choices (vibratedTwoPhaseEulerFoam; "
+                        "the defaults are the settings on which the bed bubbles at its own "
+                        "1.4 U_mf; false and 0 give the upstream formulation)", keys={
+        "face_momentum": Key((bool,), True, "PIMPLE faceMomentum: momentum on faces (removes the "
                              "one-cell odd-even stripes of the cell-centred formulation)"),
-        "ur_courant_min_alpha": Key(NUM, 0.0, "relative-velocity Courant limit only where both "
-                                    "phases exceed this fraction (controlDict "
-                                    "UrCourantMinAlpha; 0 = every face, as upstream)", "-",
-                                    min=0, lt=0.5),
+        "ur_courant_min_alpha": Key(NUM, 0.01, "relative-velocity Courant limit only where both "
+                                    "phases exceed this fraction, so the freeboard's spray does "
+                                    "not set the time step (controlDict UrCourantMinAlpha; "
+                                    "0 = every face, as upstream)", "-", min=0, lt=0.5),
     }),
     "kinetic_theory": Section(optional=True, absent="left out, the algebraic (local-equilibrium) "
                               "granular temperature", doc="granular temperature of the "
@@ -248,11 +249,11 @@ SCHEMA: dict[str, Section] = {
                                     "around bubbles is carried into the emulsion (equilibrium "
                                     "off)", choices=("algebraic", "transport")),
     }),
-    "perturbation": Section(optional=True, absent="left out, a uniform initial bed and inlet",
-                            doc="seeded symmetry breaking: a real bed is never uniform", keys={
-        "alpha_amplitude": Key(NUM, 0.0, "initial solids fraction of each bed cell: alpha_init + "
-                               "uniform noise of this amplitude (two-fluid only)", "-", min=0,
-                               max=0.1),
+    "perturbation": Section(doc="seeded symmetry breaking: a real bed is never uniform "
+                            "(0 amplitudes give a uniform initial bed and inlet)", keys={
+        "alpha_amplitude": Key(NUM, None, "initial solids fraction of each bed cell: alpha_init + "
+                               "uniform noise of this amplitude (default: 0.02 two-fluid; "
+                               "CFD-DEM takes 0 only)", "-", min=0, max=0.1),
         "inlet_amplitude": Key(NUM, 0.0, "inlet gas velocity of each face: U (1 + uniform noise "
                                "of this relative amplitude), mean kept (not with an oscillating inlet)",
                                "-", min=0, max=0.5),
@@ -280,6 +281,23 @@ SCHEMA: dict[str, Section] = {
         "table_time": Key((str, int), "00:30:00", "time limit of a sweep's tabulation job"),
     }),
 }
+
+
+#: defaults that depend on the solver (case.solver), for keys whose Key.default is None
+SOLVER_DEFAULTS: dict[str, dict[str, Any]] = {
+    # a two-fluid bed seeded +-0.02 breaks its lateral symmetry and bubbles at 1.4 U_mf; a
+    # CFD-DEM bed has no initial field to seed (its parcels settle from a lattice)
+    "perturbation.alpha_amplitude": {"tfm": 0.02, "cfd-dem": 0.0},
+}
+
+
+def fill_solver_defaults(values: dict[str, dict[str, Any]]) -> None:
+    """Give keys left at None the default of the case's solver (in place)."""
+    solver = values["case"]["solver"]
+    for dotted, by_solver in SOLVER_DEFAULTS.items():
+        section, key = dotted.split(".")
+        if section in values and values[section].get(key) is None:
+            values[section][key] = by_solver[solver]
 
 
 def defaults() -> dict[str, dict[str, Any]]:
@@ -316,7 +334,11 @@ def markdown_reference() -> str:
                 allowed.append(f"≤ {key.max:g}")
             if key.length:
                 allowed.append(f"{key.length} numbers")
-            default = "—" if key.default is None else f"`{_tomlval(key.default)}`"
+            by_solver = SOLVER_DEFAULTS.get(f"{name}.{k}")
+            if by_solver is not None:
+                default = ", ".join(f"`{_tomlval(v)}` ({s})" for s, v in by_solver.items())
+            else:
+                default = "—" if key.default is None else f"`{_tomlval(key.default)}`"
             out.append(f"| `{k}` | {types} | {default} | {key.unit} | {', '.join(allowed)} "
                        f"| {key.doc} |")
         out.append("")

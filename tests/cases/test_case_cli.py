@@ -45,6 +45,18 @@ def test_check_succeeds_on_the_example(capsys):
     assert capsys.readouterr().out.startswith(f"{EXAMPLE}: valid\n")
 
 
+def test_check_names_the_numerics_and_the_seed_a_two_fluid_case_takes(capsys):
+    assert main(["check", str(EXAMPLE)]) == 0
+    line = next(l for l in capsys.readouterr().out.splitlines() if "numerics" in l)
+    assert "momentum on faces" in line and "both phases > 0.01" in line
+    assert "alpha_init +- 0.02 (seed 1)" in line
+    assert main(["check", str(EXAMPLE), "--set", "numerics.face_momentum=false",
+                 "--set", "numerics.ur_courant_min_alpha=0",
+                 "--set", "perturbation.alpha_amplitude=0"]) == 0
+    line = next(l for l in capsys.readouterr().out.splitlines() if "numerics" in l)
+    assert "cell-centred" in line and "every face" in line and line.endswith("initial bed uniform")
+
+
 def _bad_parameter_file(tmp_path: Path) -> list[str]:
     bad = tmp_path / "bad.toml"
     bad.write_text("[flow]\nU_Umf = 0\n")

@@ -10,6 +10,7 @@ import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from vibrobed_cases import load
@@ -55,7 +56,7 @@ def test_vibrated_case_dictionaries():
 
 def test_blockmesh_cells_and_2d_3d_patches():
     f2 = files()
-    assert "(50 87 1)" in f2["system/blockMeshDict"]
+    assert "(100 175 1)" in f2["system/blockMeshDict"]          # 2 mm: 0.20 x 0.35 m
     for name, text in f2.items():
         if name.startswith("0.orig/"):
             assert "frontAndBack" in text and "empty" in text, name
@@ -155,10 +156,14 @@ def test_openfoam_reads_every_dictionary(tmp_path, variant, run_foam):
            "foamDictionary -entry internalField 0/alpha.particles | head -c 20000"])
     proc = run_foam(script, cwd=case)
     values = [float(x) for x in re.findall(r"^(?:\d+(?:\.\d*)?(?:e-?\d+)?)$", proc.stdout, re.M)]
-    # 20 x 35 cells, h0 = 0.1 m = 10 rows of 10 mm at alpha_init, the rest empty
+    # 20 x 35 cells, h0 = 0.1 m = 10 rows of 10 mm at alpha_init +- 0.02 (the default seed,
+    # kept through setFields), the rest empty
     nz = 2 if "bed.geometry='3D'" in variant else 1
-    assert values.count(0.58) == 20 * 10 * nz
     assert values[0] == len(values) - 1 == 20 * 35 * nz      # List<scalar> size, then values
+    grid = np.array(values[1:]).reshape(nz, 35, 20)
+    bed, freeboard = grid[:, :10], grid[:, 10:]
+    assert np.all(np.abs(bed - 0.58) <= 0.02 + 1e-6) and bed.std() > 0.005
+    assert np.all(freeboard == 0)
 
 
 @pytest.mark.foam

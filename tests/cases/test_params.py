@@ -140,7 +140,7 @@ def test_resolved_parameters_of_the_paper_case():
     assert math.isclose(r["U"], 1.4 * r["Umf"], rel_tol=1e-12)
     assert math.isclose(r["max_deltaT"], 0.2 / 200)
     assert math.isclose(r["frame_interval"], 0.01)
-    assert r["cells"] == [50, 87, 1] and r["n_cells"] == 4350
+    assert r["cells"] == [100, 175, 1] and r["n_cells"] == 17500   # 2 mm cells
     assert r["frameMotion"] == "sinusoidal" and r["variant"] == "vibration"
     # perfect gas at p_ref has the requested density
     T = r["gas_temperature"]

@@ -32,13 +32,45 @@ def _list(text: str, kind: str) -> np.ndarray:
     return numbers if kind == "scalar" else numbers.reshape(-1, 3)
 
 
-def test_uniform_case_has_no_perturbation_or_numerics_lines():
+def test_default_two_fluid_case_is_the_one_that_bubbles_at_the_papers_gas_flow():
+    # left out, the numerics and the seed are those on which the bed bubbles at 1.4 U_mf:
+    # momentum on faces, the relative-velocity limit where both phases are, a seeded bed
     files = generator.case_files(_case())
+    assert re.search(r"faceMomentum\s+yes;", files["system/fvSolution"])
+    assert re.search(r"UrCourantMinAlpha\s+0.01;", files["system/controlDict"])
+    alpha = _list(files["0.orig/alpha.particles"], "scalar")
+    bed = alpha[alpha > 0]
+    assert np.abs(bed - 0.58).max() <= 0.02 + 1e-6 and bed.std() > 0.005
+    assert "boxToCell" not in files["system/setFieldsDict"]
+    assert "nonuniform" not in files["0.orig/U.air"]      # the inlet stays uniform
+
+
+def test_default_mesh_is_two_millimetres():
+    case = params.from_raw({"case": {"title": "defaults"}})
+    assert params.cell_size(case.values["mesh"]["cell_size"], case.values["particles"]["d_p"]) \
+        == pytest.approx(0.002)
+    assert case.resolved["cells"][:2] == [100, 175]
+
+
+def test_upstream_formulation_and_a_uniform_bed_on_request():
+    files = generator.case_files(_case(numerics={"face_momentum": False, "ur_courant_min_alpha": 0},
+                                       perturbation={"alpha_amplitude": 0}))
     assert "nonuniform" not in files["0.orig/alpha.particles"]
     assert "nonuniform" not in files["0.orig/U.air"]
     assert "boxToCell" in files["system/setFieldsDict"]
     assert "faceMomentum" not in files["system/fvSolution"]
     assert "UrCourantMinAlpha" not in files["system/controlDict"]
+
+
+def test_cfd_dem_takes_no_seeded_bed_and_no_two_fluid_numerics_by_default():
+    case = params.load(DEM_EXAMPLE)
+    assert case.values["perturbation"]["alpha_amplitude"] == 0.0
+    assert "numerics" not in case.values
+    assert not any(w.startswith("numerics") for w in case.warnings)
+    # written in the file, the two-fluid numerics are dropped with a warning
+    told = params.load(DEM_EXAMPLE, ["numerics.face_momentum=true"])
+    assert "numerics" not in told.values
+    assert any(w.startswith("numerics: ignored") for w in told.warnings)
 
 
 def test_seeded_bed_fills_the_setfields_rows_with_noise_of_the_amplitude():

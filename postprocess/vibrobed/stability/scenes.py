@@ -139,13 +139,27 @@ def _toml_value(value: object) -> str:
     return repr(value)
 
 
+# The suite stresses the solver's upstream formulation on a uniform bed: cell-centred momentum,
+# the relative-velocity Courant limit on every face, no seed (the scenes that edit the initial
+# packing need the bed setFields writes).  base.toml says so for the reduced scenes; the full-size
+# ones add it to the paper's case, on the 4 mm mesh they were run on.
+UPSTREAM_NUMERICS: dict[str, object] = {
+    "numerics.face_momentum": False,
+    "numerics.ur_courant_min_alpha": 0.0,
+    "perturbation.alpha_amplitude": 0.0,
+}
+FULL_CELL_SIZE = "4 mm"
+
+
 def generate_command(scene: Scene, model: str, case: Path, size: str = "reduced",
                      ranks: int | None = None, end_periods: float | None = None) -> list[str]:
     """The ``vibrobed-case new`` command that writes the scene (a user can run it too)."""
     base = REDUCED_BASE if size == "reduced" else FULL_BASE
     sets: dict[str, object] = {"friction.model": model}
     if size != "reduced":
-        sets.update({"run.analyse": False, "time.end_periods": 2, "time.write_periods": 2})
+        sets.update(UPSTREAM_NUMERICS)
+        sets.update({"run.analyse": False, "time.end_periods": 2, "time.write_periods": 2,
+                     "mesh.cell_size": FULL_CELL_SIZE})
         sets.update(scene.overrides)
         sets.update(scene.full_overrides)
         if "mesh.min_cells" in sets:
