@@ -91,6 +91,30 @@ def effective_commit(run_commit: str | None, analysis: dict | None, repo: Path |
     return later if proc.returncode == 0 and not proc.stdout.strip() else run_commit
 
 
+#: The case generator: a change there leaves a run's fields alone when the run's case, written
+#: again by the later generator, is the same file for file.
+GENERATOR_PATHS = ("cases/vibrobed_cases/",)
+
+
+def regenerated_commit(stands_for: str, regenerated: str | None, repo: Path | None = None,
+                       unrelated: tuple[str, ...] = ()) -> str:
+    """The commit a run stands for once its case was written again at ``regenerated`` and came
+    out the same file for file: that later commit, when it descends from ``stands_for`` and the
+    code changed in between is only the case generator's, the report writer's (applied when the
+    report is written) or ``unrelated`` (paths the report's numbers do not depend on).
+    Otherwise ``stands_for``."""
+    if not regenerated or regenerated in ("unknown", stands_for) or stands_for == "unknown":
+        return stands_for
+    if _git("merge-base", "--is-ancestor", stands_for, regenerated, repo=repo).returncode != 0:
+        return stands_for
+    proc = _git("diff", "--name-only", stands_for, regenerated, "--", *CODE_PATHS, repo=repo)
+    if proc.returncode != 0:
+        return stands_for
+    allowed = (*GENERATOR_PATHS, *WRITER_PATHS, *unrelated)
+    changed = [f for f in proc.stdout.splitlines() if f.strip()]
+    return regenerated if all(f.startswith(allowed) for f in changed) else stands_for
+
+
 def provenance_line(repo: Path | None = None, commit: str | None = None) -> str:
     """The marker line a generated report carries: ``commit`` (the runs' oldest commit; default
     HEAD), ``written`` (HEAD, whose report-writing code made the tables and figures) and a note

@@ -77,6 +77,44 @@ def test_state_follows_code_changes_after_the_recorded_commit(tmp_path):
     assert not provenance.report_state(report, repo).honest   # no marker: not honest
 
 
+def test_a_run_regenerated_unchanged_stands_for_the_later_commit_only_past_generator_changes(
+        tmp_path):
+    repo = tmp_path / "repo"
+    for sub in ("src", "cases/vibrobed_cases", "postprocess/vibrobed/stability",
+                "postprocess/vibrobed/validation"):
+        (repo / sub).mkdir(parents=True)
+    _git(repo, "init", "-q")
+    files = {"src/model.C": "a\n", "cases/vibrobed_cases/schema.py": "a\n",
+             "postprocess/vibrobed/stability/scenes.py": "a\n",
+             "postprocess/vibrobed/validation/report.py": "a\n",
+             "postprocess/vibrobed/analysis.py": "a\n"}
+    for rel, text in files.items():
+        (repo / rel).write_text(text)
+    _git(repo, "add", ".")
+    _git(repo, "commit", "-qm", "runs")
+    ran = _git(repo, "rev-parse", "HEAD")
+
+    def commit(rel: str) -> str:
+        (repo / rel).write_text((repo / rel).read_text() + "b\n")
+        _git(repo, "commit", "-qam", rel)
+        return _git(repo, "rev-parse", "HEAD")
+
+    generator = commit("cases/vibrobed_cases/schema.py")
+    assert provenance.regenerated_commit(ran, generator, repo) == generator
+    assert provenance.regenerated_commit(ran, None, repo) == ran          # not written again
+    writer = commit("postprocess/vibrobed/validation/report.py")
+    assert provenance.regenerated_commit(ran, writer, repo) == writer     # applied on writing
+    stability = commit("postprocess/vibrobed/stability/scenes.py")
+    assert provenance.regenerated_commit(ran, stability, repo) == ran
+    assert provenance.regenerated_commit(
+        ran, stability, repo, unrelated=("postprocess/vibrobed/stability/",)) == stability
+    analysis = commit("postprocess/vibrobed/analysis.py")                 # the numbers' code
+    assert provenance.regenerated_commit(ran, analysis, repo,
+                                         unrelated=("postprocess/vibrobed/stability/",)) == ran
+    model = commit("src/model.C")
+    assert provenance.regenerated_commit(analysis, model, repo) == analysis
+
+
 def test_unknown_commit_is_refused(tmp_path):
     repo = tmp_path / "repo"
     repo.mkdir()

@@ -179,3 +179,35 @@ def test_the_slab_profile_gives_the_packing_at_its_u_mf():
     spec = drv.tomllib.loads(drv.SCENES.read_text())
     assert drv.operating_point(spec, "slab")["alpha_mf"] == 0.606
     assert "alpha_mf" not in drv.operating_point(spec, "quick")
+
+
+def test_a_run_whose_case_the_generator_writes_again_unchanged_regenerates_at_head(tmp_path,
+                                                                                monkeypatch):
+    monkeypatch.setattr(drv, "uncommitted_code", lambda repo=None: [])
+    monkeypatch.setattr(drv, "head_commit", lambda repo=None: "c0ffee")
+    run = next(r for r in drv.expand(drv.SCENES, "quick", ["ladder"]) if r.cell_mm == 4.0)
+    case = drv.prepare(run, tmp_path, drv.SCENES)
+    assert drv.regenerated_at(run, case, drv.SCENES) is None           # not finished: no claim
+    (case / drv.DONE).write_text(json.dumps({"key": run.key()}))
+    assert drv.regenerated_at(run, case, drv.SCENES) == "c0ffee"
+    # a dictionary the generator would now write differently: the run is of the older generator
+    fv = case / "system" / "fvSolution"
+    original = fv.read_text()
+    fv.write_text(original.replace("faceMomentum        yes;", "faceMomentum        no;"))
+    assert original != fv.read_text()
+    assert drv.regenerated_at(run, case, drv.SCENES) is None
+    fv.write_text(original)
+    # a parameter the run recorded with another value
+    meta = case / "vibrobed-case.json"
+    record = json.loads(meta.read_text())
+    record["parameters"]["flow"]["U_Umf"] = 1.5
+    meta.write_text(json.dumps(record))
+    assert drv.regenerated_at(run, case, drv.SCENES) is None
+    # a key the generator added since (absent from the run's record) is no difference
+    del record["parameters"]["bed"]["specularity"]
+    record["parameters"]["flow"]["U_Umf"] = run.U_Umf
+    meta.write_text(json.dumps(record))
+    assert drv.regenerated_at(run, case, drv.SCENES) == "c0ffee"
+    # an uncommitted tree stands for no commit
+    monkeypatch.setattr(drv, "uncommitted_code", lambda repo=None: ["src/x.C"])
+    assert drv.regenerated_at(run, case, drv.SCENES) is None

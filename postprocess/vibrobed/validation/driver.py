@@ -18,6 +18,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import tomllib
@@ -27,7 +28,7 @@ from pathlib import Path
 from .. import gasbudget
 from ..errors import VibrobedError
 from ..foamenv import repo_root
-from ..provenance import head_commit
+from ..provenance import head_commit, uncommitted_code
 from . import report
 
 REPO = repo_root()
@@ -286,7 +287,47 @@ def execute(run: Run, runs_dir: Path, scenes_file: Path, nice: int) -> dict:
     return rec
 
 
-def collect(run: Run, runs_dir: Path, alpha_mf: float | None = None) -> dict:
+#: resolved values of vibrobed-case.json that only describe the case (no analysis reads them)
+RECORD_ONLY = ("solids_mass",)
+
+
+def regenerated_at(run: Run, case: Path, scenes_file: Path) -> str | None:
+    """HEAD when the finished run's case, written again now (clean tree), is the same case: every
+    dictionary and script byte for byte, the same parameter values and the same resolved values
+    an analysis reads.  None otherwise (or for the CFD-DEM tutorial, copied rather than written)."""
+    if run.kind == "dem" or not is_done(case, run) or uncommitted_code(REPO):
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        fresh = prepare(run, Path(tmp), scenes_file)
+        for path in fresh.rglob("*"):
+            rel = path.relative_to(fresh).as_posix()
+            if not path.is_file() or rel in ("params.toml", "vibrobed-case.json"):
+                continue
+            if not (case / rel).is_file() or (case / rel).read_bytes() != path.read_bytes():
+                return None
+        try:
+            now = json.loads((fresh / "vibrobed-case.json").read_text())
+            then = json.loads((case / "vibrobed-case.json").read_text())
+        except (OSError, ValueError):
+            return None
+        strip = lambda res: {k: v for k, v in res.items() if k not in RECORD_ONLY}  # noqa: E731
+        if not _same_parameters(then["parameters"], now["parameters"]) or \
+                strip(now["resolved"]) != strip(then["resolved"]):
+            return None
+    return head_commit(REPO)
+
+
+def _same_parameters(then: dict, now: dict) -> bool:
+    """Every parameter the run recorded has the same value now; keys the generator added since
+    are allowed (what they do shows in the case files, compared byte for byte)."""
+    return all(isinstance(now.get(section), dict)
+               and all(key in now[section] and now[section][key] == value
+                       for key, value in values.items())
+               for section, values in then.items())
+
+
+def collect(run: Run, runs_dir: Path, alpha_mf: float | None = None,
+            scenes_file: Path | None = None) -> dict:
     """The record of one run for runs.json (reads files only); with the packing at U_mf, the
     gas budget of a two-fluid run whose analysis has the emulsion's packing."""
     case = runs_dir / run.name
@@ -316,6 +357,8 @@ def collect(run: Run, runs_dir: Path, alpha_mf: float | None = None) -> dict:
                 h.update(f.name.encode())
                 h.update(f.read_bytes())
     rec["case_hash"] = h.hexdigest()[:16]
+    # a generator change after the run that leaves its case as it was does not date the run
+    rec["regenerates_at"] = regenerated_at(run, case, scenes_file) if scenes_file else None
     summ = case / "analysis" / "summary.json"
     rec["summary"] = json.loads(summ.read_text()) if summ.is_file() else None
     # the analysis may be newer than the run (`vibrobed analyse` again on the same fields)
@@ -461,7 +504,7 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 segment.append(r)
     alpha_mf = operating_point(spec, profile).get("alpha_mf")
-    records = [collect(r, runs_dir, alpha_mf) for r in runs]
+    records = [collect(r, runs_dir, alpha_mf, args.scenes_file) for r in runs]
     if args.reuse:
         records = reuse_records(records, args.reuse)
         say(f"vibrobed-validate: {sum('reused_from' in r for r in records)} records reused from "

@@ -26,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from ..foamenv import repo_root
 from ..provenance import (WRITER_PATHS, code_changed_since, effective_commit, oldest_commit,
+                          regenerated_commit,
                           out_of_date_banner, provenance_line)
 from ..structuremap import MIN_BUBBLES_PER_ROW, MIN_CONTRAST
 from ..theory import PAPER_TABLE1
@@ -646,10 +647,17 @@ def _dr(m: dict) -> float | None:
     return (m["r2T"] - m["r1T"]) if (m["r2T"] is not None and m["r1T"] is not None) else None
 
 
+#: code the validation runs' numbers do not depend on (the stability suite's scenes and runner)
+NOT_VALIDATION_PATHS = ("postprocess/vibrobed/stability/",)
+
+
 def runs_commit(runs: list[dict]) -> str:
     """The oldest commit the finished runs stand for ("unknown" if one did not record it): each
-    run's own commit, or that of its later analysis when only the analysis changed since."""
-    return oldest_commit([effective_commit(r.get("commit"), r.get("analysis"))
+    run's own commit, or that of its later analysis when only the analysis changed since, or the
+    commit at which its case was written again identically when only the generator changed."""
+    return oldest_commit([regenerated_commit(effective_commit(r.get("commit"), r.get("analysis")),
+                                             r.get("regenerates_at"),
+                                             unrelated=NOT_VALIDATION_PATHS)
                           for r in runs if r["done"]])
 
 
