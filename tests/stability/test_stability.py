@@ -46,6 +46,30 @@ def test_scene_survives_or_stops_clearly(stability_results, tmp_path, scene, mod
         assert r.mass_error <= scenes.MASS_RTOL
 
 
+@pytest.mark.parametrize("scene", [s.name for s in scenes.TFM_SCENES])
+def test_the_generators_default_numerics_keep_every_verdict(stability_results, tmp_path, scene):
+    """The formulation a generated case gets by default (momentum on faces, the relative-velocity
+    Courant limit where both phases are, a seeded bed) is as robust as the upstream one the suite
+    stresses: each scene ends as it does there (GuoBoyce)."""
+    upstream = _run(stability_results, tmp_path, scene, "GuoBoyce")
+    r = scenes.run_scene(scene, "GuoBoyce", tmp_path, formulation="defaults")
+    fv = (Path(r.case) / "system" / "fvSolution").read_text()
+    assert "faceMomentum        yes;" in fv and "faceMomentum" not in \
+        (Path(upstream.case) / "system" / "fvSolution").read_text()
+    assert r.status == upstream.status, f"{scene}: {r.reason}"
+    if r.status == scenes.SURVIVED:
+        assert r.max_alpha <= scenes.ALPHA_EXCESS + max(0.64, 0.63)
+        assert r.mass_error <= scenes.MASS_RTOL
+    else:
+        assert r.reason
+
+
+def test_an_unknown_formulation_is_refused_by_name(tmp_path):
+    with pytest.raises(ValueError, match="formulation"):
+        scenes.generate_command(scenes.ALL_SCENES["reference"], "GuoBoyce", tmp_path / "c",
+                                formulation="fast")
+
+
 def test_overpacked_bed_relaxes_with_the_1e24_pa_term(stability_results, tmp_path):
     """SchaefferAlphaMax's 1e24 Pa term must push a 0.64 packing back, not blow up."""
     r = _run(stability_results, tmp_path, "overpacked", "SchaefferAlphaMax")

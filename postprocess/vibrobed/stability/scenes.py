@@ -149,11 +149,23 @@ UPSTREAM_NUMERICS: dict[str, object] = {
     "perturbation.alpha_amplitude": 0.0,
 }
 FULL_CELL_SIZE = "4 mm"
+#: formulations a scene can run with: the suite's ("upstream") and the generator's defaults
+#: (momentum on faces, the Courant limit where both phases are, a seeded bed)
+FORMULATIONS = ("upstream", "defaults")
+
+
+def _default_numerics(scene: Scene) -> dict[str, object]:
+    # a scene that edits the initial packing needs the bed setFields writes: no seed there
+    return {"numerics.face_momentum": True, "numerics.ur_courant_min_alpha": 0.01,
+            "perturbation.alpha_amplitude": 0.0 if scene.alpha_init is not None else 0.02}
 
 
 def generate_command(scene: Scene, model: str, case: Path, size: str = "reduced",
-                     ranks: int | None = None, end_periods: float | None = None) -> list[str]:
+                     ranks: int | None = None, end_periods: float | None = None,
+                     formulation: str = "upstream") -> list[str]:
     """The ``vibrobed-case new`` command that writes the scene (a user can run it too)."""
+    if formulation not in FORMULATIONS:
+        raise ValueError(f"formulation must be one of {', '.join(FORMULATIONS)}, not {formulation!r}")
     base = REDUCED_BASE if size == "reduced" else FULL_BASE
     sets: dict[str, object] = {"friction.model": model}
     if size != "reduced":
@@ -168,6 +180,8 @@ def generate_command(scene: Scene, model: str, case: Path, size: str = "reduced"
         sets.update(scene.overrides)
     if model == "SrivastavaSundaresan":
         sets["friction.coefficients"] = {"Fr": 0.05, "r": 2, "s": 5, "phi": 28.5}
+    if formulation == "defaults":
+        sets.update(_default_numerics(scene))
     if ranks is not None:
         sets["run.ranks"] = ranks
     if end_periods is not None:
@@ -300,13 +314,15 @@ def foam_env() -> dict[str, str]:
 
 def run_tfm(scene: Scene, model: str, workdir: Path, size: str = "reduced",
             ranks: int | None = None, end_periods: float | None = None,
-            timeout: float = 3600, nice: int = 10) -> Result:
+            timeout: float = 3600, nice: int = 10, formulation: str = "upstream") -> Result:
     """Generate, run (Allrun) and classify one two-fluid scene."""
     env = foam_env()
-    case = Path(workdir) / f"{scene.name}-{model}"
+    suffix = "" if formulation == "upstream" else f"-{formulation}"
+    case = Path(workdir) / f"{scene.name}-{model}{suffix}"
     # a fresh folder: Allrun's RunFunctions skip every step whose log file is already there
     shutil.rmtree(case, ignore_errors=True)
-    gen = subprocess.run(generate_command(scene, model, case, size, ranks, end_periods),
+    gen = subprocess.run(generate_command(scene, model, case, size, ranks, end_periods,
+                                          formulation),
                          env=env, capture_output=True, text=True)
     if gen.returncode != 0:
         raise RuntimeError(f"vibrobed-case refused scene {scene.name}:\n{gen.stdout}{gen.stderr}")
@@ -433,8 +449,10 @@ def run_dem(scene: Scene, workdir: Path, size: str = "reduced", ranks: int = DEF
 
 
 def run_scene(name: str, model: str, workdir: Path, size: str = "reduced",
-              ranks: int | None = None, end_periods: float | None = None) -> Result:
-    """Run and classify one cell; the result records the commit it ran from."""
+              ranks: int | None = None, end_periods: float | None = None,
+              formulation: str = "upstream") -> Result:
+    """Run and classify one cell; the result records the commit it ran from.  ``formulation``
+    "defaults" runs a two-fluid scene with the generator's default numerics and seed."""
     scene = ALL_SCENES[name]
     if ranks is None:
         ranks = DEFAULT_RANKS
@@ -442,7 +460,8 @@ def run_scene(name: str, model: str, workdir: Path, size: str = "reduced",
     if scene.dem:
         result = run_dem(scene, workdir, size, ranks)
     else:
-        result = run_tfm(scene, model, workdir, size, ranks, end_periods)
+        result = run_tfm(scene, model, workdir, size, ranks, end_periods,
+                         formulation=formulation)
     result.commit = commit
     return result
 
