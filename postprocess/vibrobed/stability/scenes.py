@@ -141,23 +141,16 @@ def _toml_value(value: object) -> str:
 
 # The suite stresses the solver's upstream formulation on a uniform bed: cell-centred momentum,
 # the relative-velocity Courant limit on every face, no seed (the scenes that edit the initial
-# packing need the bed setFields writes).  base.toml says so for the reduced scenes; the full-size
-# ones add it to the paper's case, on the 4 mm mesh they were run on.
+# packing need the bed setFields writes); the full-size scenes on the 4 mm mesh they were run on.
 UPSTREAM_NUMERICS: dict[str, object] = {
     "numerics.face_momentum": False,
     "numerics.ur_courant_min_alpha": 0.0,
     "perturbation.alpha_amplitude": 0.0,
 }
 FULL_CELL_SIZE = "4 mm"
-#: formulations a scene can run with: the suite's ("upstream") and the generator's defaults
-#: (momentum on faces, the Courant limit where both phases are, a seeded bed)
+#: formulations a scene can run with: the suite's ("upstream") and whatever the generator gives a
+#: file that leaves the numerics and the seed out ("defaults")
 FORMULATIONS = ("upstream", "defaults")
-
-
-def _default_numerics(scene: Scene) -> dict[str, object]:
-    # a scene that edits the initial packing needs the bed setFields writes: no seed there
-    return {"numerics.face_momentum": True, "numerics.ur_courant_min_alpha": 0.01,
-            "perturbation.alpha_amplitude": 0.0 if scene.alpha_init is not None else 0.02}
 
 
 def generate_command(scene: Scene, model: str, case: Path, size: str = "reduced",
@@ -168,8 +161,11 @@ def generate_command(scene: Scene, model: str, case: Path, size: str = "reduced"
         raise ValueError(f"formulation must be one of {', '.join(FORMULATIONS)}, not {formulation!r}")
     base = REDUCED_BASE if size == "reduced" else FULL_BASE
     sets: dict[str, object] = {"friction.model": model}
-    if size != "reduced":
+    if formulation == "upstream":
         sets.update(UPSTREAM_NUMERICS)
+    elif scene.alpha_init is not None:
+        sets["perturbation.alpha_amplitude"] = 0.0   # the packing edit needs setFields' bed
+    if size != "reduced":
         sets.update({"run.analyse": False, "time.end_periods": 2, "time.write_periods": 2,
                      "mesh.cell_size": FULL_CELL_SIZE})
         sets.update(scene.overrides)
@@ -180,8 +176,6 @@ def generate_command(scene: Scene, model: str, case: Path, size: str = "reduced"
         sets.update(scene.overrides)
     if model == "SrivastavaSundaresan":
         sets["friction.coefficients"] = {"Fr": 0.05, "r": 2, "s": 5, "phi": 28.5}
-    if formulation == "defaults":
-        sets.update(_default_numerics(scene))
     if ranks is not None:
         sets["run.ranks"] = ranks
     if end_periods is not None:
