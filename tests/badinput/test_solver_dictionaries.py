@@ -74,8 +74,9 @@ BAD = {
     "minStepsPerPeriod_negative": ("system/controlDict", r"^minStepsPerPeriod\s+[^;]+;",
                                    "minStepsPerPeriod -10;",
                                    ["minStepsPerPeriod must be >= 0, got -10"]),
-    "UrCourantMinAlpha_too_large": ("system/controlDict", r"^(minStepsPerPeriod\s+[^;]+;)",
-                                    r"\1\nUrCourantMinAlpha 0.7;",
+    # the generated controlDict carries the entry (numerics.ur_courant_min_alpha, default 0.01)
+    "UrCourantMinAlpha_too_large": ("system/controlDict", r"^UrCourantMinAlpha\s+[^;]+;",
+                                    "UrCourantMinAlpha 0.7;",
                                     ["Entry UrCourantMinAlpha = 0.7", "must lie in [0, 0.5)"]),
 }
 
